@@ -1,0 +1,17 @@
+# herd_core: the algorithms, with no DDS header. Unit-tested on its own.
+add_library(herd_core STATIC
+  src/geometry.cpp
+  src/formation.cpp
+  src/grid_map.cpp
+  src/planner.cpp
+  src/laws.cpp
+  src/sheepdog_controller.cpp
+  src/sheep_controller.cpp
+  src/world_model.cpp
+  src/metrics.cpp
+  src/scenario.cpp
+  src/plan_json.cpp
+  src/local_run.cpp
+)
+target_include_directories(herd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(herd_core PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json)

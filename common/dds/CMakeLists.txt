@@ -1,0 +1,14 @@
+# herd_dds: the DDS glue every herd process shares (participant from the XML profiles, typed
+# writers and readers, topic names, process plumbing: logging, domain, signals).
+add_library(herd_dds STATIC
+  src/node.cpp
+  src/process.cpp
+  src/convert.cpp
+  src/agent_session.cpp
+)
+target_include_directories(herd_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(herd_dds PUBLIC herd_core herd_msgs fastrtps fastcdr spdlog::spdlog CLI11::CLI11)
+
+# The profiles file travels beside the binaries: build/share/herd/herd_profiles.xml.
+configure_file(${PROJECT_SOURCE_DIR}/config/herd_profiles.xml
+               ${CMAKE_BINARY_DIR}/share/herd/herd_profiles.xml COPYONLY)

@@ -1,0 +1,42 @@
+// Process plumbing every herd binary shares: exit codes, logging, domain id, signals, clocks.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace herd {
+
+/// Documented exit statuses of every herd process.
+enum ExitCode : int {
+  kExitGoalReached = 0,  ///< world / herd run: goal reached; agents: ended cleanly
+  kExitNotReached = 1,   ///< max_time passed or the sheepdog stalled
+  kExitBadInput = 2,     ///< invalid scenario, flag or id
+  kExitRuntime = 3,      ///< a process died, DDS failed, a startup timeout
+};
+
+/// Options every DDS process takes: --domain, --log-level.
+struct CommonOptions {
+  std::optional<int> domain;
+  std::string log_level = "info";
+};
+
+void add_common_options(CLI::App& app, CommonOptions& options);
+
+/// --domain, else $HERD_DOMAIN, else 0. Throws std::invalid_argument when out of [0, 199].
+int resolve_domain(const CommonOptions& options);
+
+/// spdlog's default logger named after the process, at the given level ("trace".."off").
+/// Throws std::invalid_argument for an unknown level.
+void setup_logging(const std::string& process, const std::string& level);
+
+/// SIGINT and SIGTERM set a flag instead of killing the process.
+void install_stop_signals();
+bool stop_requested();
+
+/// Steady clock, nanoseconds.
+std::int64_t now_ns();
+
+}  // namespace herd

@@ -1,0 +1,107 @@
+// What every agent process does around its law: get the scenario, say hello, answer each
+// observation with a command, and leave when the world announces the end.
+#include "herd/dds/agent_session.hpp"
+
+#include "herd/dds/process.hpp"
+#include "herd/dds/topics.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <thread>
+
+namespace herd::dds {
+
+using namespace std::chrono_literals;
+
+AgentSession::AgentSession(int domain, int agent_id)
+    : agent_id_(agent_id), name_(agent_name(agent_id)), node_(domain, "herd-" + name_) {
+  node_.reader<msg::ScenarioAnnouncementPubSubType>(
+      kScenarioTopic, kDurableReader, [this](msg::ScenarioAnnouncement& a, const fdds::SampleInfo&) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (!announcement_) announcement_ = a;
+      });
+  node_.reader<msg::RunControlPubSubType>(
+      kControlTopic, kDurableReader, [this](msg::RunControl& c, const fdds::SampleInfo&) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (c.ended() && c.run_id() == run_id_) {
+          spdlog::info("the world ended the run: {}", c.reason());
+          ended_ = true;
+        }
+      });
+}
+
+const Scenario& AgentSession::wait_for_scenario(std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  std::optional<msg::ScenarioAnnouncement> a;
+  while (!a) {
+    if (stop_requested()) throw DdsError("stopped while waiting for the scenario");
+    if (std::chrono::steady_clock::now() > deadline)
+      throw DdsError("no scenario announced on " + kScenarioTopic + " within " +
+                     std::to_string(timeout.count() / 1000) + " s (is herd-world running on this domain?)");
+    std::this_thread::sleep_for(10ms);
+    std::lock_guard<std::mutex> lock(mutex_);
+    a = announcement_;
+  }
+  scenario_ = std::make_unique<Scenario>(build_scenario(parse_scenario(a->yaml(), a->source())));
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    run_id_ = a->run_id();
+  }
+  if (agent_id_ != 0 && scenario_->formation.index_of(agent_id_) < 0)
+    throw ScenarioError(a->source(), "formation.sheep",
+                        "scenario '" + scenario_->def.name + "' has no sheep " + std::to_string(agent_id_));
+  spdlog::info("scenario '{}' from {} (run {})", scenario_->def.name, a->source(), run_id_);
+  return *scenario_;
+}
+
+void AgentSession::start(Answer answer) {
+  answer_ = std::move(answer);
+  command_.run_id(run_id_);
+  command_.agent(agent_id_);
+  command_writer_ = &node_.writer<msg::CommandPubSubType>(command_topic(agent_id_), kCommandWriter);
+  observation_reader_ = &node_.reader<msg::ObservationPubSubType>(
+      observation_topic(agent_id_), kObservationReader,
+      [this](msg::Observation& o, const fdds::SampleInfo&) { on_observation(o); });
+}
+
+void AgentSession::on_observation(const msg::Observation& obs) {
+  if (obs.run_id() != run_id_) return;
+  const std::int64_t received = now_ns();
+  observed_ = true;
+  command_.tick(obs.tick());
+  command_.seq(++seq_);
+  command_.world_sent_ns(obs.world_sent_ns());
+  command_.agent_recv_ns(received);
+  answer_(obs, command_);
+  command_.agent_sent_ns(now_ns());
+  command_writer_->write(command_);
+}
+
+int AgentSession::serve() {
+  bool world_seen = false;
+  auto last_hello = std::chrono::steady_clock::time_point{};
+  while (!ended_ && !stop_requested()) {
+    const bool matched = command_writer_->matched().current() > 0 &&
+                         observation_reader_->matched().current() > 0;
+    if (matched) world_seen = true;
+    if (world_seen && !matched && !ended_) {
+      std::this_thread::sleep_for(500ms);  // the end announcement may still be on its way
+      if (ended_) break;
+      spdlog::error("the world vanished without announcing the end");
+      return kExitRuntime;
+    }
+    if (!observed_ && matched && std::chrono::steady_clock::now() - last_hello > 100ms) {
+      msg::Command hello;
+      hello.run_id(run_id_);
+      hello.agent(agent_id_);
+      hello.tick(kHelloTick);
+      hello.agent_sent_ns(now_ns());
+      command_writer_->write(hello);
+      last_hello = std::chrono::steady_clock::now();
+    }
+    std::this_thread::sleep_for(observed_ ? 20ms : 5ms);
+  }
+  return kExitGoalReached;
+}
+
+}  // namespace herd::dds

@@ -1,0 +1,90 @@
+// Scenario files (YAML): strict parsing into a ScenarioDef, then validation into a ready Scenario.
+#pragma once
+
+#include "herd/formation.hpp"
+#include "herd/grid_map.hpp"
+#include "herd/laws.hpp"
+#include "herd/planner.hpp"
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace herd {
+
+enum class TimeMode { Lockstep, Realtime };
+
+const char* to_string(TimeMode m);
+
+struct SheepDef {
+  int id = 0;
+  Vec2 position{0.0, 0.0};        ///< initial position, metres
+  std::optional<double> max_speed;  ///< m/s; falls back to formation.max_speed
+};
+
+struct SimulationParams {
+  double dt = 0.01;                    ///< integration step, seconds
+  double max_time = 300.0;             ///< simulated seconds before the run counts as failed
+  TimeMode mode = TimeMode::Lockstep;  ///< how the world paces its ticks
+  double deadline_ms = 1000.0;         ///< lockstep: how long the world waits for a command
+};
+
+/// Everything a scenario file says, after parsing and before the formation/map/plan checks.
+struct ScenarioDef {
+  std::string source;              ///< file the scenario came from (for messages)
+  std::string name;
+  Rect arena;                      ///< arena: {origin, size}
+  std::vector<Rect> obstacles;     ///< [x, y, length, width]
+  std::vector<SheepDef> sheep;
+  std::vector<std::pair<int, int>> edges;  ///< i -> j
+  double sheep_max_speed = 1.0;    ///< formation.max_speed, m/s
+  Vec2 dog_position{0.0, 0.0};     ///< sheepdog.position, metres
+  double dog_speed = 1.0;          ///< sheepdog.speed, the gain k and its maximum speed, m/s
+  Vec2 goal{0.0, 0.0};             ///< c_FF, metres
+  ControlParams control;
+  std::optional<double> margin;    ///< map.margin (eps); default R_F rounded up to 0.1 m
+  SimulationParams simulation;
+
+  double max_speed_of(int sheep_id) const;
+};
+
+/// One clear message about one field of one file. what() = "FILE: FIELD: PROBLEM".
+class ScenarioError : public std::runtime_error {
+ public:
+  ScenarioError(std::string file, std::string field, std::string problem);
+  const std::string& file() const { return file_; }
+  const std::string& field() const { return field_; }
+  const std::string& problem() const { return problem_; }
+
+ private:
+  std::string file_, field_, problem_;
+};
+
+/// Parses YAML text; unknown keys, missing required keys, wrong types, off-grid or out-of-arena
+/// obstacles, duplicate sheep ids, edges to unknown ids, dt <= 0 ... throw ScenarioError.
+ScenarioDef parse_scenario(const std::string& yaml_text, const std::string& source);
+
+/// Reads and parses a file; an unreadable file throws ScenarioError with field "(file)".
+ScenarioDef load_scenario_file(const std::string& path);
+
+/// A validated scenario: the formation, the map and the sheepdog's plan.
+struct Scenario {
+  ScenarioDef def;
+  Formation formation;
+  double eps = 0.0;  ///< map margin actually used, metres
+  GridMap map;
+  Plan plan;
+  Vec2 c_F0{0.0, 0.0};  ///< initial centroid
+};
+
+/// Validates the formation (field "formation.edges" / "formation.sheep"), the margin
+/// ("map.margin" >= R_F), start and goal cells and the path ("goal" / "formation.sheep").
+/// Throws ScenarioError.
+Scenario build_scenario(ScenarioDef def);
+
+/// load_scenario_file + build_scenario.
+Scenario load_scenario(const std::string& path);
+
+}  // namespace herd

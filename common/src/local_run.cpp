@@ -1,0 +1,52 @@
+// The whole method in one process, without DDS: the reference the distributed run must match.
+#include "herd/local_run.hpp"
+
+#include <cmath>
+#include <optional>
+
+namespace herd {
+
+SheepdogConfig sheepdog_config(const Scenario& scenario) {
+  SheepdogConfig c;
+  for (const CellIndex& w : scenario.plan.waypoints) c.waypoints.push_back(scenario.map.centre(w));
+  if (c.waypoints.size() == 1) c.waypoints.push_back(c.waypoints.front());
+  c.goal = scenario.def.goal;
+  c.R_F = scenario.formation.R_F;
+  c.speed = scenario.def.dog_speed;
+  c.params = scenario.def.control;
+  return c;
+}
+
+LocalRunResult run_local(const Scenario& scenario, RunMetrics* metrics,
+                         const TickObserver& observer) {
+  WorldModel world(scenario);
+  std::optional<RunMetrics> own;
+  if (!metrics) metrics = &own.emplace(world);
+  SheepdogController dog(sheepdog_config(scenario), scenario.map);
+  std::vector<SheepController> sheep;
+  for (int id : scenario.formation.ids)
+    sheep.emplace_back(scenario.formation, id, scenario.def.control,
+                       scenario.def.max_speed_of(id));
+
+  const auto max_ticks = static_cast<std::uint64_t>(
+      std::llround(scenario.def.simulation.max_time / scenario.def.simulation.dt));
+  LocalRunResult result;
+  while (world.tick() < max_ticks) {
+    const SheepdogStep ds = dog.step(world.position(kSheepdogId), world.c_F(), world.t());
+    if (ds.phase == Phase::Done || ds.phase == Phase::Stalled) {
+      result.reached_goal = ds.phase == Phase::Done;
+      result.stalled = ds.phase == Phase::Stalled;
+      break;
+    }
+    for (const SheepController& s : sheep) world.set_command(s.id(), s.command(world.observe_sheep(s.id())));
+    world.set_command(kSheepdogId, ds.v);
+    metrics->add_contacts(world.step().contacts);
+    metrics->record(world);
+    if (observer) observer(world, ds, *metrics);
+  }
+  result.sim_time_s = world.t();
+  result.ticks = world.tick();
+  return result;
+}
+
+}  // namespace herd

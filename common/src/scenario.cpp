@@ -1,0 +1,407 @@
+// Scenario files: strict YAML parsing that names the file and field of every mistake, then the formation/map/plan checks.
+#include "herd/scenario.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <limits>
+#include <sstream>
+
+namespace herd {
+
+namespace {
+
+// Values read from text are compared with this slack so that 0.1-grid numbers such as 14.9 + 0.1
+// are not refused for floating-point noise, metres.
+constexpr double kTol = 1e-9;
+
+std::string fmt(double x) {
+  std::ostringstream s;
+  s << x;
+  return s.str();
+}
+
+std::string fmt(const Vec2& p) { return "(" + fmt(p.x()) + ", " + fmt(p.y()) + ")"; }
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// A YAML node with the dotted path that leads to it, so that every check is one call and every
+// failure names the field it is about.
+class Field {
+ public:
+  Field(YAML::Node node, std::string path, const std::string& file)
+      : node_(std::move(node)), path_(std::move(path)), file_(&file) {}
+
+  const std::string& path() const { return path_; }
+
+  [[noreturn]] void fail(const std::string& problem) const { throw ScenarioError(*file_, path_, problem); }
+  void check(bool ok, const std::string& problem) const {
+    if (!ok) fail(problem);
+  }
+
+  // A map holding only `known` keys, each at most once.
+  void check_keys(std::initializer_list<const char*> known) const {
+    check(node_.IsMap(), "expected a map, got " + describe());
+    std::vector<std::string> seen;
+    for (const auto& kv : node_) {
+      check(kv.first.IsScalar(), "field names must be plain words, got " + Field(kv.first, path_, *file_).describe());
+      const std::string key = kv.first.Scalar();
+      const Field f = child(key);
+      f.check(std::find(seen.begin(), seen.end(), key) == seen.end(), "duplicate field '" + key + "'");
+      seen.push_back(key);
+      if (std::none_of(known.begin(), known.end(), [&](const char* k) { return key == k; }))
+        f.fail("unknown field '" + key + "'" + suggestion(key, known));
+    }
+  }
+
+  std::optional<Field> optional(const char* key) const {
+    const YAML::Node n = node_[key];
+    if (!n.IsDefined()) return std::nullopt;
+    return Field(n, child(key).path_, *file_);
+  }
+
+  Field require(const char* key) const {
+    std::optional<Field> f = optional(key);
+    if (!f) child(key).fail("missing required field");
+    return *f;
+  }
+
+  std::vector<Field> items() const {
+    check(node_.IsSequence(), "expected a list, got " + describe());
+    std::vector<Field> out;
+    for (std::size_t i = 0; i < node_.size(); ++i)
+      out.emplace_back(node_[i], path_ + "[" + std::to_string(i) + "]", *file_);
+    return out;
+  }
+
+  // A list of exactly n elements; `shape` shows the expected form, e.g. "[x, y]".
+  std::vector<Field> items(std::size_t n, const char* shape) const {
+    std::vector<Field> out = items();
+    check(out.size() == n, std::string("expected ") + shape + ", got a list of " + std::to_string(out.size()) +
+                               " element" + (out.size() == 1 ? "" : "s"));
+    return out;
+  }
+
+  double number() const {
+    const std::string tag = node_.Tag();
+    check(node_.IsScalar() && tag != "!" && tag != "tag:yaml.org,2002:str", "expected a number, got " + describe());
+    double v = 0.0;
+    check(YAML::convert<double>::decode(node_, v), "expected a number, got " + describe());
+    check(std::isfinite(v), "expected a finite number, got " + describe());
+    return v;
+  }
+
+  double positive() const {
+    const double v = number();
+    check(v > 0.0, "must be > 0, got " + fmt(v));
+    return v;
+  }
+
+  int integer() const {
+    const double v = number();
+    check(v == std::floor(v) && std::abs(v) <= std::numeric_limits<int>::max(), "expected an integer, got " + describe());
+    return static_cast<int>(v);
+  }
+
+  std::string text() const {
+    check(node_.IsScalar(), "expected a string, got " + describe());
+    return node_.Scalar();
+  }
+
+  Vec2 vec2() const {
+    const std::vector<Field> xy = items(2, "[x, y]");
+    return Vec2(xy[0].number(), xy[1].number());
+  }
+
+  // A point of the 0.1 m grid of MODEL.md section 4.
+  Vec2 grid_vec2() const {
+    const Vec2 p = vec2();
+    check(on_grid(p.x()) && on_grid(p.y()), fmt(p) + " is not on the " + fmt(kCellSize) + " m grid");
+    return p;
+  }
+
+  std::string describe() const {
+    if (!node_.IsDefined() || node_.IsNull()) return "nothing";
+    if (node_.IsMap()) return "a map";
+    if (node_.IsSequence()) return "a list";
+    const std::string tag = node_.Tag();
+    const bool quoted = tag == "!" || tag == "tag:yaml.org,2002:str";
+    return std::string(quoted ? "the string " : "") + "'" + node_.Scalar() + "'";
+  }
+
+ private:
+  Field child(const std::string& key) const { return Field(YAML::Node(), path_.empty() ? key : path_ + "." + key, *file_); }
+
+  static std::string suggestion(const std::string& key, std::initializer_list<const char*> known) {
+    std::string best, all;
+    std::size_t best_d = 3;  // suggest only within edit distance 2
+    for (const char* k : known) {
+      all += (all.empty() ? "" : ", ") + std::string(k);
+      const std::size_t d = edit_distance(key, k);
+      if (d < best_d) {
+        best_d = d;
+        best = k;
+      }
+    }
+    return best.empty() ? " (known fields: " + all + ")" : ", did you mean '" + best + "'?";
+  }
+
+  YAML::Node node_;
+  std::string path_;
+  const std::string* file_;
+};
+
+bool inside_interior(const Rect& r, const Vec2& p) {
+  return p.x() > r.x + kTol && p.x() < r.x + r.l - kTol && p.y() > r.y + kTol && p.y() < r.y + r.w - kTol;
+}
+
+// Agents and the goal must start somewhere they could stand: in the arena, not inside an obstacle.
+Vec2 read_place(const Field& f, const Rect& arena, const std::vector<Rect>& obstacles) {
+  const Vec2 p = f.vec2();
+  f.check(arena.contains(p), fmt(p) + " is outside the arena");
+  for (std::size_t k = 0; k < obstacles.size(); ++k)
+    f.check(!inside_interior(obstacles[k], p), fmt(p) + " lies inside obstacles[" + std::to_string(k) + "]");
+  return p;
+}
+
+Rect read_arena(const Field& f) {
+  f.check_keys({"origin", "size"});
+  const Vec2 origin = f.require("origin").grid_vec2();
+  const Field size_f = f.require("size");
+  const Vec2 size = size_f.grid_vec2();
+  size_f.check(size.x() > 0.0 && size.y() > 0.0, "length and width must be > 0, got " + fmt(size));
+  return Rect{origin.x(), origin.y(), size.x(), size.y()};
+}
+
+Rect read_obstacle(const Field& f, const Rect& arena) {
+  const std::vector<Field> v = f.items(4, "[x, y, length, width]");
+  const Rect r{v[0].number(), v[1].number(), v[2].number(), v[3].number()};
+  f.check(r.l > 0.0 && r.w > 0.0, "length and width must be > 0, got " + fmt(r.l) + " x " + fmt(r.w));
+  f.check(on_grid(r.x) && on_grid(r.y) && on_grid(r.l) && on_grid(r.w),
+          "[" + fmt(r.x) + ", " + fmt(r.y) + ", " + fmt(r.l) + ", " + fmt(r.w) + "] is not on the " +
+              fmt(kCellSize) + " m grid");
+  f.check(r.x >= arena.x - kTol && r.y >= arena.y - kTol && r.x + r.l <= arena.x + arena.l + kTol &&
+              r.y + r.w <= arena.y + arena.w + kTol,
+          "the obstacle leaves the arena " + fmt(Vec2(arena.x, arena.y)) + " to " +
+              fmt(Vec2(arena.x + arena.l, arena.y + arena.w)));
+  return r;
+}
+
+void read_formation(const Field& f, ScenarioDef& def) {
+  f.check_keys({"sheep", "edges", "max_speed"});
+  if (auto s = f.optional("max_speed")) def.sheep_max_speed = s->positive();
+
+  const Field sheep_f = f.require("sheep");
+  const std::vector<Field> sheep = sheep_f.items();
+  for (std::size_t k = 0; k < sheep.size(); ++k) {
+    sheep[k].check_keys({"id", "position", "max_speed"});
+    SheepDef s;
+    const Field id_f = sheep[k].require("id");
+    s.id = id_f.integer();
+    for (std::size_t m = 0; m < k; ++m)
+      id_f.check(def.sheep[m].id != s.id, "duplicate id " + std::to_string(s.id) + " (also formation.sheep[" +
+                                              std::to_string(m) + "])");
+    s.position = read_place(sheep[k].require("position"), def.arena, def.obstacles);
+    if (auto v = sheep[k].optional("max_speed")) s.max_speed = v->positive();
+    def.sheep.push_back(s);
+  }
+  // Ids are unique by now, so ids that are not exactly 1..N always leave some k in 1..N unused.
+  const int n = static_cast<int>(def.sheep.size());
+  std::string got;
+  for (const SheepDef& s : def.sheep) got += (got.empty() ? "" : ", ") + std::to_string(s.id);
+  for (int k = 1; k <= n; ++k) {
+    const bool present = std::any_of(def.sheep.begin(), def.sheep.end(), [&](const SheepDef& s) { return s.id == k; });
+    sheep_f.check(present, "ids must be exactly 1.." + std::to_string(n) + " (MODEL.md section 2): id " +
+                               std::to_string(k) + " is missing (got " + got + ")");
+  }
+
+  for (const Field& e : f.require("edges").items()) {
+    const std::vector<Field> ij = e.items(2, "[i, j]");
+    const std::pair<int, int> edge{ij[0].integer(), ij[1].integer()};
+    for (int id : {edge.first, edge.second})
+      e.check(id >= 1 && id <= n, "edge " + std::to_string(edge.first) + " -> " + std::to_string(edge.second) +
+                                      " names unknown sheep id " + std::to_string(id));
+    def.edges.push_back(edge);
+  }
+}
+
+void read_control(const Field& f, ControlParams& c) {
+  f.check_keys({"eta", "eta_bar", "eps_d", "eps_f", "tol_position", "tol_waypoint"});
+  if (auto v = f.optional("eta")) {
+    c.eta = v->number();
+    v->check(c.eta >= 0.0 && c.eta <= 1.0, "must lie in [0, 1], got " + fmt(c.eta));
+  }
+  if (auto v = f.optional("eta_bar")) {
+    c.eta_bar = v->number();
+    v->check(c.eta_bar > 1.0, "must be > 1 (the sheepdog must be drawn to the formation), got " + fmt(c.eta_bar));
+  }
+  for (auto [key, value] : {std::pair<const char*, double*>{"eps_d", &c.eps_d}, {"eps_f", &c.eps_f},
+                            {"tol_position", &c.tol_position}, {"tol_waypoint", &c.tol_waypoint}})
+    if (auto v = f.optional(key)) *value = v->positive();
+}
+
+void read_simulation(const Field& f, SimulationParams& s) {
+  f.check_keys({"dt", "max_time", "mode", "deadline_ms"});
+  for (auto [key, value] : {std::pair<const char*, double*>{"dt", &s.dt}, {"max_time", &s.max_time},
+                            {"deadline_ms", &s.deadline_ms}})
+    if (auto v = f.optional(key)) *value = v->positive();
+  if (auto v = f.optional("mode")) {
+    const std::string mode = v->text();
+    const TimeMode modes[] = {TimeMode::Lockstep, TimeMode::Realtime};
+    const auto it = std::find_if(std::begin(modes), std::end(modes), [&](TimeMode m) { return mode == to_string(m); });
+    v->check(it != std::end(modes), "unknown mode '" + mode + "' (expected lockstep or realtime)");
+    s.mode = *it;
+  }
+}
+
+}  // namespace
+
+const char* to_string(TimeMode m) {
+  switch (m) {
+    case TimeMode::Lockstep: return "lockstep";
+    case TimeMode::Realtime: return "realtime";
+  }
+  return "?";
+}
+
+double ScenarioDef::max_speed_of(int sheep_id) const {
+  for (const SheepDef& s : sheep)
+    if (s.id == sheep_id) return s.max_speed.value_or(sheep_max_speed);
+  throw std::out_of_range("no sheep with id " + std::to_string(sheep_id));
+}
+
+ScenarioError::ScenarioError(std::string file, std::string field, std::string problem)
+    : std::runtime_error([&] {
+        // what() is one line so that logs and terminals keep one message per error.
+        std::string s = file + ": " + field + ": " + problem;
+        std::replace(s.begin(), s.end(), '\n', ' ');
+        return s;
+      }()),
+      file_(std::move(file)),
+      field_(std::move(field)),
+      problem_(std::move(problem)) {}
+
+ScenarioDef parse_scenario(const std::string& yaml_text, const std::string& source) {
+  std::vector<YAML::Node> docs;
+  try {
+    docs = YAML::LoadAll(yaml_text);
+  } catch (const YAML::Exception& e) {
+    const std::string where = e.mark.is_null() ? std::string()
+                                               : "line " + std::to_string(e.mark.line + 1) + ", column " +
+                                                     std::to_string(e.mark.column + 1) + ": ";
+    throw ScenarioError(source, "(yaml)", where + e.msg);
+  }
+  if (docs.size() > 1) throw ScenarioError(source, "(yaml)", "expected one YAML document, got " + std::to_string(docs.size()));
+  const YAML::Node top = docs.empty() ? YAML::Node() : docs.front();
+  const Field root(top, "", source);
+  if (!top.IsMap()) throw ScenarioError(source, "(top level)", "expected a map, got " + root.describe());
+  root.check_keys({"name", "arena", "obstacles", "formation", "sheepdog", "goal", "control", "map", "simulation"});
+
+  ScenarioDef def;
+  def.source = source;
+  const Field name = root.require("name");
+  def.name = name.text();
+  name.check(!def.name.empty(), "must not be empty");
+  def.arena = read_arena(root.require("arena"));
+  if (auto obs = root.optional("obstacles"))
+    for (const Field& o : obs->items()) def.obstacles.push_back(read_obstacle(o, def.arena));
+  read_formation(root.require("formation"), def);
+
+  const Field dog = root.require("sheepdog");
+  dog.check_keys({"position", "speed"});
+  def.dog_position = read_place(dog.require("position"), def.arena, def.obstacles);
+  if (auto v = dog.optional("speed")) def.dog_speed = v->positive();
+
+  def.goal = read_place(root.require("goal"), def.arena, def.obstacles);
+  if (auto c = root.optional("control")) read_control(*c, def.control);
+  if (auto m = root.optional("map")) {
+    m->check_keys({"margin"});
+    if (auto v = m->optional("margin")) def.margin = v->positive();
+  }
+  if (auto s = root.optional("simulation")) read_simulation(*s, def.simulation);
+  return def;
+}
+
+ScenarioDef load_scenario_file(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw ScenarioError(path, "(file)", std::filesystem::exists(path, ec) ? "not a regular file" : "no such file");
+  std::ifstream in(path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in) throw ScenarioError(path, "(file)", "cannot read the file");
+  return parse_scenario(text.str(), path);
+}
+
+Scenario build_scenario(ScenarioDef def) {
+  const std::string& file = def.source;
+  std::vector<int> ids;
+  std::vector<Vec2> positions;
+  for (const SheepDef& s : def.sheep) {
+    ids.push_back(s.id);
+    positions.push_back(s.position);
+  }
+
+  std::optional<Formation> formation;
+  try {
+    formation = make_formation(ids, positions, def.edges);
+  } catch (const FormationError& e) {
+    // Degenerate and TooFewAgents are about where and how many sheep there are; the rest about the graph.
+    const bool about_sheep = e.rule() == FormationRule::Degenerate || e.rule() == FormationRule::TooFewAgents;
+    throw ScenarioError(file, about_sheep ? "formation.sheep" : "formation.edges",
+                        std::string("breaks the ") + to_string(e.rule()) + " rule: " + e.what());
+  }
+  const double R_F = formation->R_F;
+
+  // Default eps: R_F rounded up to whole cells; the slack keeps an R_F of exactly 0.8 m at 0.8 m.
+  const double cells_per_metre = std::round(1.0 / kCellSize);
+  const double eps = def.margin ? *def.margin : std::ceil((R_F - kTol) * cells_per_metre) / cells_per_metre;
+  if (eps < R_F - kTol)
+    throw ScenarioError(file, "map.margin",
+                        "margin " + fmt(eps) + " m is smaller than R_F = " + fmt(R_F) + " m (MODEL.md: eps >= R_F)");
+
+  GridMap map(def.arena, def.obstacles, eps);
+  Vec2 c_F0 = Vec2::Zero();
+  for (const Vec2& p : positions) c_F0 += p;
+  c_F0 /= static_cast<double>(positions.size());
+
+  std::optional<Plan> plan;
+  try {
+    plan = make_plan(map, c_F0, def.goal);
+  } catch (const PlanError& e) {
+    const std::string at_eps = " at eps = " + fmt(eps) + " m: " + e.what();
+    switch (e.failure()) {
+      case PlanFailure::StartNotWhite:
+        throw ScenarioError(file, "formation.sheep", "the start cell holding c_F(0) = " + fmt(c_F0) + " is not white" + at_eps);
+      case PlanFailure::GoalNotWhite:
+        throw ScenarioError(file, "goal", "the goal cell holding " + fmt(def.goal) + " is not white" + at_eps);
+      case PlanFailure::NoPath:
+        throw ScenarioError(file, "goal",
+                            "no path over white cells from c_F(0) = " + fmt(c_F0) + " to " + fmt(def.goal) + at_eps);
+    }
+    throw;
+  }
+
+  return Scenario{std::move(def), std::move(*formation), eps, std::move(map), std::move(*plan), c_F0};
+}
+
+Scenario load_scenario(const std::string& path) { return build_scenario(load_scenario_file(path)); }
+
+}  // namespace herd

@@ -1,0 +1,215 @@
+// The subcommands of `herd`: run, plan, check.
+#include "commands.hpp"
+
+#include "supervisor.hpp"
+
+#include "herd/dds/process.hpp"
+#include "herd/dds/topics.hpp"
+#include "herd/plan_json.hpp"
+#include "herd/scenario.hpp"
+
+#include <sys/wait.h>
+
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <thread>
+
+namespace herd::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path exe_dir() { return fs::read_symlink("/proc/self/exe").parent_path(); }
+
+std::optional<Scenario> load_or_report(const std::string& path) {
+  try {
+    return load_scenario(path);
+  } catch (const ScenarioError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return std::nullopt;
+  }
+}
+
+std::string default_out_dir(const std::string& name) {
+  char stamp[32];
+  const std::time_t now = std::time(nullptr);
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
+  return (fs::path("runs") / (name + "-" + stamp)).string();
+}
+
+int world_exit_code(int wait_status) {
+  if (WIFEXITED(wait_status)) return WEXITSTATUS(wait_status);
+  return kExitRuntime;
+}
+
+/// Adds what only the supervisor knows (peak RSS, a dead child) to the world's summary.json.
+nlohmann::json complete_summary(const fs::path& dir, const Supervisor& sup, const std::string& failure) {
+  nlohmann::json s = nlohmann::json::object();
+  std::ifstream in(dir / "summary.json");
+  if (in) s = nlohmann::json::parse(in, nullptr, false);
+  if (s.is_discarded()) s = nlohmann::json::object();
+  nlohmann::json processes = nlohmann::json::object();
+  for (const auto& [name, c] : sup.children())
+    processes[name] = {{"peak_rss_kb", c.peak_rss_kb}, {"ended", describe_status(c.status)}};
+  s["processes"] = processes;
+  if (!failure.empty()) {
+    s["failure"] = failure;
+    s["exit_code"] = kExitRuntime;
+  }
+  std::ofstream out(dir / "summary.json.tmp");
+  out << s.dump(2) << "\n";
+  out.close();
+  fs::rename(dir / "summary.json.tmp", dir / "summary.json");
+  return s;
+}
+
+void print_summary(const nlohmann::json& s, const fs::path& dir) {
+  auto num = [&s](const char* key) { return s.contains(key) && s[key].is_number() ? s[key].get<double>() : 0.0; };
+  std::printf("\n== %s: %s ==\n", s.value("scenario", "?").c_str(), s.value("end_reason", "no summary").c_str());
+  std::printf("reached goal      %s\n", s.value("reached_goal", false) ? "yes" : "no");
+  std::printf("simulated time    %.2f s  (wall %.2f s, real-time factor %.1f)\n", num("sim_time_s"),
+              num("wall_time_s"), num("real_time_factor"));
+  std::printf("path / c_F / dog  %.2f m / %.2f m / %.2f m\n", num("path_length_m"), num("cf_travel_m"),
+              num("dog_travel_m"));
+  std::printf("distortion        max %.4f  mean %.4f\n", num("max_distortion"), num("mean_distortion"));
+  std::printf("contacts          %.0f  (min clearance %.3f m, min sheep distance %.3f m)\n", num("contacts"),
+              num("min_clearance_m"), num("min_sheep_distance_m"));
+  if (s.contains("rtt_us"))
+    std::printf("round trip        p50 %.0f us  p99 %.0f us  max %.0f us  (missed commands: %.0f)\n",
+                s["rtt_us"].value("p50", 0.0), s["rtt_us"].value("p99", 0.0), s["rtt_us"].value("max", 0.0),
+                num("commands_missed"));
+  std::printf("outputs           %s\n", dir.c_str());
+  if (fs::exists(dir / "trajectory.png")) std::printf("plot              %s\n", (dir / "trajectory.png").c_str());
+}
+
+void draw_plot(const fs::path& dir) {
+  const fs::path script = exe_dir().parent_path() / "share" / "herd" / "plot_run.py";
+  const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string cmd = python + " '" + script.string() + "' '" + dir.string() + "'";
+  if (std::system(cmd.c_str()) != 0) spdlog::warn("the plot could not be drawn ({})", cmd);
+}
+
+}  // namespace
+
+int plan(const std::string& path) {
+  const auto s = load_or_report(path);
+  if (!s) return kExitBadInput;
+  std::cout << plan_json(*s).dump(2) << "\n";
+  return 0;
+}
+
+int check(const std::string& path) {
+  const auto s = load_or_report(path);
+  if (!s) return kExitBadInput;
+  const Formation& f = s->formation;
+  std::printf("%s: scenario '%s' is valid\n", path.c_str(), s->def.name.c_str());
+  std::printf("structure   %s, %zu sheep, %zu edges (2N-3 = %zu), minimally persistent\n", to_string(f.structure),
+              f.ids.size(), f.edges.size(), 2 * f.ids.size() - 3);
+  for (std::size_t k = 0; k < f.ids.size(); ++k) {
+    std::printf("  sheep %d: %-14s ->", f.ids[k], to_string(f.roles[k]));
+    for (const Edge& e : f.out_edges(f.ids[k])) std::printf(" %d (d = %.3f m)", e.to, e.d);
+    std::printf("\n");
+  }
+  std::printf("R_F         %.4f m\n", f.R_F);
+  std::printf("eps         %.2f m\n", s->eps);
+  std::printf("path        %zu cells, %.2f m, %zu waypoints\n", s->plan.path.size(), s->plan.path_length_m,
+              s->plan.waypoints.size());
+  for (const std::string& w : f.warnings) std::printf("warning     %s\n", w.c_str());
+  return 0;
+}
+
+int run(const RunOptions& o) {
+  setup_logging("herd", "info");
+  install_stop_signals();
+  const auto scenario = load_or_report(o.scenario);
+  if (!scenario) return kExitBadInput;
+  int domain = 0;
+  try {
+    CommonOptions common;
+    common.domain = o.domain;
+    domain = resolve_domain(common);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitBadInput;
+  }
+  const fs::path dir = o.out_dir.empty() ? default_out_dir(scenario->def.name) : o.out_dir;
+  std::error_code ec;
+  fs::create_directories(dir / "logs", ec);
+  if (ec) {
+    std::fprintf(stderr, "error: cannot create %s: %s\n", dir.c_str(), ec.message().c_str());
+    return kExitRuntime;
+  }
+
+  const fs::path bin = exe_dir();
+  const std::string d = std::to_string(domain);
+  Supervisor sup;
+  try {
+    std::vector<std::string> world{(bin / "herd-world").string(), "--scenario", o.scenario, "--out",
+                                   dir.string(), "--domain", d, "--log-level", o.log_level,
+                                   "--startup-timeout", std::to_string(o.startup_timeout_s)};
+    if (!o.mode.empty()) world.insert(world.end(), {"--mode", o.mode});
+    sup.start({"world", world, ""});
+    sup.start({"sheepdog",
+               {(bin / "herd-sheepdog").string(), "--domain", d, "--log-level", o.agent_log_level},
+               (dir / "logs" / "sheepdog.log").string()});
+    for (int id : scenario->formation.ids) {
+      const std::string name = dds::agent_name(id);
+      sup.start({name,
+                 {(bin / "herd-sheep").string(), "--id", std::to_string(id), "--domain", d, "--log-level",
+                  o.agent_log_level},
+                 (dir / "logs" / (name + ".log")).string()});
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    sup.stop_all(2000);
+    return kExitRuntime;
+  }
+  spdlog::info("started the world, the sheepdog and {} sheep on domain {}; outputs in {}",
+               scenario->formation.ids.size(), domain, dir.string());
+
+  int code = kExitRuntime;
+  std::string failure;
+  bool world_done = false;
+  while (!world_done) {
+    if (stop_requested()) {
+      failure = "stopped by a signal";
+      spdlog::warn("stopping every process");
+      break;
+    }
+    for (const Child& c : sup.reap()) {
+      if (c.name == "world") {
+        world_done = true;
+        code = world_exit_code(c.status);
+        if (!WIFEXITED(c.status)) failure = "the world died: " + describe_status(c.status);
+      } else if (failure.empty() && !(WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0)) {
+        // Status 0 is an agent that saw the world's end announcement before the world exited.
+        failure = c.name + " died: " + describe_status(c.status);
+        spdlog::error("{}", failure);
+      }
+    }
+    if (!failure.empty()) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  if (!failure.empty()) {
+    sup.stop_all(3000);
+    code = kExitRuntime;
+  } else if (!sup.wait_all(5000)) {
+    spdlog::warn("agents still running 5 s after the end; stopping them");
+    sup.stop_all(2000);
+  }
+
+  const nlohmann::json summary = complete_summary(dir, sup, failure);
+  if (o.plot && fs::exists(dir / "trajectory.csv")) draw_plot(dir);
+  print_summary(summary, dir);
+  if (!failure.empty()) std::fprintf(stderr, "herd run: %s\n", failure.c_str());
+  return code;
+}
+
+}  // namespace herd::cli

@@ -1,0 +1,24 @@
+// The subcommands of `herd`: run, plan, check.
+#pragma once
+
+#include <optional>
+#include <string>
+
+namespace herd::cli {
+
+struct RunOptions {
+  std::string scenario;
+  std::string out_dir;            ///< empty: runs/<scenario>-<timestamp>/
+  std::string mode;               ///< empty: the scenario's
+  std::optional<int> domain;
+  std::string log_level = "info";        ///< the world's
+  std::string agent_log_level = "info";  ///< the agents' (their logs go to DIR/logs/)
+  double startup_timeout_s = 30.0;
+  bool plot = true;
+};
+
+int run(const RunOptions& options);
+int plan(const std::string& scenario);
+int check(const std::string& scenario);
+
+}  // namespace herd::cli

@@ -1,0 +1,44 @@
+// herd: the user's command. `herd run` starts and supervises one process per agent and the
+// world; `herd plan` and `herd check` work on a scenario file without DDS.
+#include "commands.hpp"
+
+#include "herd/dds/process.hpp"
+
+#include <CLI/CLI.hpp>
+
+int main(int argc, char** argv) {
+  using namespace herd;
+  CLI::App app{"herd: a formation of sheep, herded by a sheepdog, over Fast DDS"};
+  app.require_subcommand(1);
+
+  cli::RunOptions run;
+  auto* run_cmd = app.add_subcommand("run", "run a scenario as separate processes over DDS");
+  run_cmd->add_option("scenario", run.scenario, "scenario YAML file")->required();
+  run_cmd->add_option("--out", run.out_dir, "run directory (default: runs/<scenario>-<timestamp>/)");
+  run_cmd->add_option("--mode", run.mode, "lockstep or realtime (default: the scenario's)")
+      ->check(CLI::IsMember({"lockstep", "realtime"}));
+  run_cmd->add_option("--domain", run.domain, "DDS domain id (default: $HERD_DOMAIN, else 0)")
+      ->check(CLI::Range(0, 199));
+  run_cmd->add_option("--log-level", run.log_level, "the world's log level")->capture_default_str();
+  run_cmd->add_option("--agent-log-level", run.agent_log_level, "the agents' log level")
+      ->capture_default_str();
+  run_cmd->add_option("--startup-timeout", run.startup_timeout_s, "seconds to wait for every agent")
+      ->capture_default_str();
+  run_cmd->add_flag("!--no-plot", run.plot, "do not draw trajectory.png");
+
+  std::string scenario;
+  auto* plan_cmd = app.add_subcommand("plan", "print the sheepdog's plan as JSON");
+  plan_cmd->add_option("scenario", scenario, "scenario YAML file")->required();
+  auto* check_cmd = app.add_subcommand("check", "validate a scenario and its formation");
+  check_cmd->add_option("scenario", scenario, "scenario YAML file")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kExitBadInput;
+  }
+  if (*run_cmd) return cli::run(run);
+  if (*plan_cmd) return cli::plan(scenario);
+  return cli::check(scenario);
+}

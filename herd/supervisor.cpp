@@ -1,0 +1,95 @@
+// Starts the world and agent processes, watches them, and leaves none behind.
+#include "supervisor.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstring>
+#include <stdexcept>
+#include <thread>
+
+namespace herd::cli {
+
+std::string describe_status(int s) {
+  if (WIFEXITED(s)) return "exit status " + std::to_string(WEXITSTATUS(s));
+  if (WIFSIGNALED(s))
+    return "killed by signal " + std::to_string(WTERMSIG(s)) + " (" + strsignal(WTERMSIG(s)) + ")";
+  return "ended (status " + std::to_string(s) + ")";
+}
+
+void Supervisor::start(Child child) {
+  std::vector<char*> argv;
+  for (auto& a : child.argv) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t parent = getpid();
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error("fork failed: " + std::string(std::strerror(errno)));
+  if (pid == 0) {
+    // A supervisor killed with SIGKILL cannot clean up: make the kernel do it.
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (getppid() != parent) _exit(127);
+    signal(SIGINT, SIG_IGN);  // Ctrl-C reaches the whole terminal group; the supervisor decides.
+    if (!child.log_file.empty()) {
+      const int fd = open(child.log_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (fd >= 0) {
+        dup2(fd, STDOUT_FILENO);
+        dup2(fd, STDERR_FILENO);
+        close(fd);
+      }
+    }
+    execv(argv[0], argv.data());
+    std::fprintf(stderr, "cannot start %s: %s\n", argv[0], std::strerror(errno));
+    _exit(127);
+  }
+  child.pid = pid;
+  child.running = true;
+  children_[child.name] = std::move(child);
+}
+
+std::vector<Child> Supervisor::reap() {
+  std::vector<Child> ended;
+  for (auto& [name, c] : children_) {
+    if (!c.running) continue;
+    int status = 0;
+    struct rusage usage {};
+    if (wait4(c.pid, &status, WNOHANG, &usage) == c.pid) {
+      c.running = false;
+      c.status = status;
+      c.peak_rss_kb = usage.ru_maxrss;
+      ended.push_back(c);
+    }
+  }
+  return ended;
+}
+
+bool Supervisor::any_running() const {
+  for (const auto& [name, c] : children_)
+    if (c.running) return true;
+  return false;
+}
+
+bool Supervisor::wait_all(int timeout_ms) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+  while (any_running() && std::chrono::steady_clock::now() < deadline) {
+    reap();
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  reap();
+  return !any_running();
+}
+
+void Supervisor::stop_all(int grace_ms) {
+  for (auto& [name, c] : children_)
+    if (c.running) kill(c.pid, SIGTERM);
+  if (wait_all(grace_ms)) return;
+  for (auto& [name, c] : children_)
+    if (c.running) kill(c.pid, SIGKILL);
+  wait_all(2000);
+}
+
+}  // namespace herd::cli

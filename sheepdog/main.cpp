@@ -1,0 +1,66 @@
+// herd-sheepdog: map, A*, waypoints and the positioning/pushing laws. It observes everything,
+// writes its velocity command and publishes its status (phase, waypoint, plan).
+#include "herd/dds/agent_session.hpp"
+#include "herd/dds/convert.hpp"
+#include "herd/dds/process.hpp"
+#include "herd/dds/topics.hpp"
+#include "herd/local_run.hpp"
+#include "herd/sheepdog_controller.hpp"
+
+#include <spdlog/spdlog.h>
+
+int main(int argc, char** argv) {
+  using namespace herd;
+  CLI::App app{"herd-sheepdog: the sheepdog, over DDS"};
+  CommonOptions common;
+  double wait_s = 60.0;
+  app.add_option("--wait", wait_s, "seconds to wait for the scenario announcement")->capture_default_str();
+  add_common_options(app, common);
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    setup_logging("sheepdog", common.log_level);
+    install_stop_signals();
+    herd::dds::AgentSession session(resolve_domain(common), kSheepdogId);
+    const Scenario& scenario = session.wait_for_scenario(std::chrono::milliseconds(long(wait_s * 1000)));
+    SheepdogController dog(sheepdog_config(scenario), scenario.map);
+    spdlog::info("plan: {} waypoints, path {:.2f} m, R_F {:.3f} m, eps {:.2f} m",
+                 scenario.plan.waypoints.size(), scenario.plan.path_length_m, scenario.formation.R_F,
+                 scenario.eps);
+
+    auto& status_writer =
+        session.node().writer<msg::SheepdogStatusPubSubType>(herd::dds::kSheepdogStatusTopic, herd::dds::kDurableWriter);
+    msg::SheepdogStatus status;
+    status.run_id(session.run_id());
+    for (const Vec2& w : dog.config().waypoints) status.waypoints().push_back(herd::dds::to_msg(w));
+    auto publish_status = [&](std::uint64_t tick, const std::string& event) {
+      status.tick(tick);
+      status.phase(static_cast<std::uint8_t>(dog.phase()));
+      status.waypoint(static_cast<std::uint32_t>(dog.waypoint()));
+      status.event(event);
+      status_writer.write(status);
+    };
+    publish_status(0, "started");
+
+    session.start([&](const msg::Observation& obs, msg::Command& cmd) {
+      const SheepdogStep step = dog.step(herd::dds::from_msg(obs.self()), herd::dds::from_msg(obs.c_F()), obs.t());
+      cmd.velocity(herd::dds::to_msg(step.v));
+      cmd.phase(static_cast<std::uint8_t>(step.phase));
+      cmd.waypoint(static_cast<std::uint32_t>(step.waypoint));
+      for (const std::string& e : step.events) {
+        spdlog::info("t={:.2f} {}", obs.t(), e);
+        publish_status(obs.tick(), e);
+      }
+    });
+    return session.serve();
+  } catch (const ScenarioError& e) {
+    spdlog::error("{}", e.what());
+    return kExitBadInput;
+  } catch (const std::invalid_argument& e) {
+    spdlog::error("{}", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return kExitRuntime;
+  }
+}

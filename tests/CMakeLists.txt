@@ -1,0 +1,21 @@
+include(GoogleTest)
+
+add_executable(herd_unit_tests
+  unit/test_geometry.cpp
+  unit/test_formation.cpp
+  unit/test_grid_map.cpp
+  unit/test_planner.cpp
+  unit/test_laws.cpp
+  unit/test_sheepdog_controller.cpp
+  unit/test_world_model.cpp
+  unit/test_scenario.cpp
+)
+target_link_libraries(herd_unit_tests PRIVATE herd_core GTest::gtest_main)
+target_compile_definitions(herd_unit_tests PRIVATE
+  HERD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  HERD_TEST_RESOURCES="${CMAKE_CURRENT_SOURCE_DIR}/resources")
+gtest_discover_tests(herd_unit_tests DISCOVERY_TIMEOUT 30)
+
+if(HERD_WITH_DDS)
+  add_subdirectory(integration)
+endif()

@@ -1,0 +1,60 @@
+// herd-world: loads and validates the scenario, then runs the world over DDS (see world_app.hpp).
+#include "world_app.hpp"
+
+#include "herd/dds/process.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <fstream>
+#include <sstream>
+
+int main(int argc, char** argv) {
+  using namespace herd;
+  CLI::App app{"herd-world: the world process (kinematics, sensing rule, measurements)"};
+  CommonOptions common;
+  std::string scenario_path, out_dir = "run", mode;
+  world::WorldOptions options;
+  app.add_option("--scenario", scenario_path, "scenario YAML file")->required();
+  app.add_option("--out", out_dir, "run directory for the outputs")->capture_default_str();
+  app.add_option("--mode", mode, "lockstep or realtime (default: the scenario's)")
+      ->check(CLI::IsMember({"lockstep", "realtime"}));
+  app.add_option("--startup-timeout", options.startup_timeout_s, "seconds to wait for every agent")
+      ->capture_default_str();
+  add_common_options(app, common);
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    setup_logging("world", common.log_level);
+    install_stop_signals();
+    options.domain = resolve_domain(common);
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return kExitBadInput;
+  }
+
+  std::optional<Scenario> scenario;
+  std::string text;
+  try {
+    ScenarioDef def = load_scenario_file(scenario_path);
+    std::ifstream in(scenario_path);
+    std::ostringstream buf;
+    buf << in.rdbuf();
+    text = buf.str();
+    scenario.emplace(build_scenario(std::move(def)));
+  } catch (const ScenarioError& e) {
+    spdlog::error("{}", e.what());
+    return kExitBadInput;
+  }
+  for (const std::string& w : scenario->formation.warnings) spdlog::warn("{}: {}", scenario_path, w);
+  options.mode = mode.empty() ? scenario->def.simulation.mode
+                              : (mode == "realtime" ? TimeMode::Realtime : TimeMode::Lockstep);
+  options.out_dir = out_dir;
+
+  try {
+    world::WorldApp world(std::move(*scenario), std::move(text), options);
+    return world.run();
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return kExitRuntime;
+  }
+}

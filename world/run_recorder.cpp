@@ -1,0 +1,74 @@
+// The files of a run directory: plan.json, trajectory.csv, events.log, summary.json.
+#include "run_recorder.hpp"
+
+#include "herd/plan_json.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+namespace herd::world {
+
+namespace fs = std::filesystem;
+
+namespace {
+std::FILE* open_or_throw(const fs::path& p) {
+  std::FILE* f = std::fopen(p.c_str(), "w");
+  if (!f) throw std::runtime_error("cannot write " + p.string());
+  return f;
+}
+
+void write_file(const fs::path& p, const std::string& text) {
+  const fs::path tmp = p.string() + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << text;
+    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  fs::rename(tmp, p);
+}
+}  // namespace
+
+RunRecorder::RunRecorder(const std::string& dir, const Scenario& scenario) : dir_(dir) {
+  std::error_code ec;
+  fs::create_directories(dir_, ec);
+  if (ec) throw std::runtime_error("cannot create the run directory " + dir_ + ": " + ec.message());
+  write_file(fs::path(dir_) / "plan.json", plan_json(scenario).dump(2) + "\n");
+  trajectory_ = open_or_throw(fs::path(dir_) / "trajectory.csv");
+  events_ = open_or_throw(fs::path(dir_) / "events.log");
+  std::fputs("t,cf_x,cf_y,dog_x,dog_y,phase,waypoint", trajectory_);
+  for (int id : scenario.formation.ids) std::fprintf(trajectory_, ",s%d_x,s%d_y", id, id);
+  std::fputc('\n', trajectory_);
+}
+
+RunRecorder::~RunRecorder() {
+  if (trajectory_) std::fclose(trajectory_);
+  if (events_) std::fclose(events_);
+}
+
+void RunRecorder::event(double t, const std::string& text) {
+  std::fprintf(events_, "t=%.2f %s\n", t, text.c_str());
+  std::fflush(events_);
+}
+
+void RunRecorder::row(const WorldModel& world, Phase phase, std::size_t waypoint) {
+  const Vec2 cf = world.c_F(), dog = world.position(kSheepdogId);
+  std::fprintf(trajectory_, "%.4f,%.6f,%.6f,%.6f,%.6f,%s,%zu", world.t(), cf.x(), cf.y(), dog.x(),
+               dog.y(), to_string(phase), waypoint);
+  for (int id = 1; id <= world.sheep_count(); ++id)
+    std::fprintf(trajectory_, ",%.6f,%.6f", world.position(id).x(), world.position(id).y());
+  std::fputc('\n', trajectory_);
+  // A bounded loss if the world is killed: at most the last 100 rows.
+  if (++rows_ % 100 == 0) std::fflush(trajectory_);
+}
+
+void RunRecorder::summary(const nlohmann::json& summary) {
+  write_file(fs::path(dir_) / "summary.json", summary.dump(2) + "\n");
+}
+
+void RunRecorder::flush() {
+  std::fflush(trajectory_);
+  std::fflush(events_);
+}
+
+}  // namespace herd::world

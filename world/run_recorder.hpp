@@ -1,0 +1,40 @@
+// The files of a run directory: plan.json, trajectory.csv, events.log, summary.json.
+#pragma once
+
+#include "herd/sheepdog_controller.hpp"
+#include "herd/world_model.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <string>
+
+namespace herd::world {
+
+class RunRecorder {
+ public:
+  /// Creates `dir` (and parents), writes plan.json, opens trajectory.csv and events.log.
+  /// Throws std::runtime_error naming the path when a file cannot be written.
+  RunRecorder(const std::string& dir, const Scenario& scenario);
+  ~RunRecorder();
+  RunRecorder(const RunRecorder&) = delete;
+  RunRecorder& operator=(const RunRecorder&) = delete;
+
+  /// One line of events.log, "t=SECONDS TEXT", written through at once.
+  void event(double t, const std::string& text);
+  /// One row of trajectory.csv for the world's current state.
+  void row(const WorldModel& world, Phase phase, std::size_t waypoint);
+  /// summary.json, written to a temporary file and renamed so it is never half there.
+  void summary(const nlohmann::json& summary);
+  void flush();
+
+  const std::string& dir() const { return dir_; }
+
+ private:
+  std::string dir_;
+  std::FILE* trajectory_ = nullptr;
+  std::FILE* events_ = nullptr;
+  std::uint64_t rows_ = 0;
+};
+
+}  // namespace herd::world
