@@ -1,0 +1,432 @@
+#!/usr/bin/python3
+"""Plot one herd run as an XY picture in the style of the paper's Figures 5-6.
+
+Usage:
+    /usr/bin/python3 scripts/plot_run.py RUN_DIR [--out FILE]
+
+Reads RUN_DIR/plan.json, RUN_DIR/trajectory.csv and (optionally)
+RUN_DIR/summary.json and writes RUN_DIR/trajectory.png (or FILE).
+
+Drawn: the arena (axes limits), the eps margins (grey: every obstacle grown by
+eps on every side with square corners, plus a band of width eps along the
+inside of the arena edge), the obstacles (black), the A* path (dashed), the
+waypoints (hollow squares), the c_F track (black), the sheepdog track (blue),
+the formation and the sheepdog at 5 instants evenly spaced in time, and the
+start and goal.  Formation edges come from plan.json "edges" (pairs of sheep
+ids as numbered in the CSV columns s<id>_x; 0-based ids are accepted too) or,
+without that key, the polygon joining the sheep in id order.
+
+Needs only the standard library, numpy and matplotlib (Agg backend).  Any
+missing or malformed input ends the script with exit status 2 and a single
+message naming the file.
+"""
+
+import argparse
+import csv
+import json
+import math
+import os
+import re
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
+from matplotlib.patches import Patch, Rectangle  # noqa: E402
+import numpy as np  # noqa: E402
+
+PROG = "plot_run.py"
+N_SNAPSHOTS = 5
+MAX_TRACK_POINTS = 4000
+
+MARGIN_GREY = "#d0d0d0"
+PATH_COLOUR = "#555555"
+DOG_COLOUR = "#1f5fbf"
+SHEEP_COLOUR = "#d9730d"
+EDGE_COLOUR = "#8a4a08"
+
+
+class InputError(Exception):
+    """A missing or malformed input file; the message names the file."""
+
+
+# --------------------------------------------------------------------------
+# input
+
+
+def _load_json(path, required):
+    if not os.path.isfile(path):
+        if required:
+            raise InputError("missing input file: %s" % path)
+        return None
+    try:
+        with open(path, "r", encoding="utf-8") as f:
+            data = json.load(f)
+    except (OSError, UnicodeDecodeError) as e:
+        raise InputError("cannot read %s: %s" % (path, e))
+    except json.JSONDecodeError as e:
+        raise InputError("malformed %s: invalid JSON (%s)" % (path, e))
+    if not isinstance(data, dict):
+        raise InputError("malformed %s: top level is not a JSON object" % path)
+    return data
+
+
+def _is_num(v):
+    return (isinstance(v, (int, float)) and not isinstance(v, bool)
+            and math.isfinite(v))
+
+
+def _num_list(path, key, value, n):
+    if (not isinstance(value, list) or len(value) != n
+            or not all(_is_num(v) for v in value)):
+        raise InputError("malformed %s: %s must be a list of %d numbers, got %s"
+                         % (path, key, n, json.dumps(value)[:80]))
+    return [float(v) for v in value]
+
+
+def _list_of(path, key, value, n):
+    if not isinstance(value, list):
+        raise InputError("malformed %s: %s must be a list" % (path, key))
+    return [_num_list(path, "%s[%d]" % (key, i), v, n)
+            for i, v in enumerate(value)]
+
+
+def load_plan(path):
+    plan = _load_json(path, required=True)
+    for key in ("arena", "eps", "start", "goal", "obstacles", "path",
+                "waypoints"):
+        if key not in plan:
+            raise InputError("malformed %s: missing key \"%s\"" % (path, key))
+    out = {
+        "arena": _num_list(path, "arena", plan["arena"], 4),
+        "start": _num_list(path, "start", plan["start"], 2),
+        "goal": _num_list(path, "goal", plan["goal"], 2),
+        "obstacles": _list_of(path, "obstacles", plan["obstacles"], 4),
+        "path": _list_of(path, "path", plan["path"], 2),
+        "waypoints": _list_of(path, "waypoints", plan["waypoints"], 2),
+        "scenario": plan.get("scenario"),
+        "edges": plan.get("edges"),
+    }
+    if not _is_num(plan["eps"]) or plan["eps"] < 0:
+        raise InputError("malformed %s: eps must be a number >= 0" % path)
+    out["eps"] = float(plan["eps"])
+    if out["arena"][2] <= 0 or out["arena"][3] <= 0:
+        raise InputError("malformed %s: arena size must be positive" % path)
+    for i, o in enumerate(out["obstacles"]):
+        if o[2] < 0 or o[3] < 0:
+            raise InputError("malformed %s: obstacles[%d] has a negative size"
+                             % (path, i))
+    if out["edges"] is not None and not isinstance(out["edges"], list):
+        raise InputError("malformed %s: edges must be a list of [i, j]" % path)
+    return out
+
+
+_SHEEP_COL = re.compile(r"^s(\d+)_([xy])$")
+
+
+def load_trajectory(path):
+    """Return dict: t, cf (N,2), dog (N,2), sheep (N,K,2), sheep_ids [K]."""
+    if not os.path.isfile(path):
+        raise InputError("missing input file: %s" % path)
+    try:
+        with open(path, "r", newline="", encoding="utf-8") as f:
+            reader = csv.reader(f)
+            try:
+                header = next(reader)
+            except StopIteration:
+                raise InputError("malformed %s: file is empty" % path)
+            header = [h.strip() for h in header]
+            col = {name: i for i, name in enumerate(header)}
+            for name in ("t", "cf_x", "cf_y", "dog_x", "dog_y"):
+                if name not in col:
+                    raise InputError("malformed %s: header lacks column \"%s\""
+                                     % (path, name))
+            sheep = {}
+            for i, name in enumerate(header):
+                m = _SHEEP_COL.match(name)
+                if m:
+                    sheep.setdefault(int(m.group(1)), {})[m.group(2)] = i
+            for sid, xy in sheep.items():
+                if set(xy) != {"x", "y"}:
+                    raise InputError("malformed %s: sheep %d lacks its x or y "
+                                     "column" % (path, sid))
+            ids = sorted(sheep)
+            numeric = [col["t"], col["cf_x"], col["cf_y"], col["dog_x"],
+                       col["dog_y"]]
+            for sid in ids:
+                numeric += [sheep[sid]["x"], sheep[sid]["y"]]
+            ncols = len(header)
+            rows = []
+            for row in reader:
+                if not row or (len(row) == 1 and not row[0].strip()):
+                    continue
+                line = reader.line_num
+                if len(row) != ncols:
+                    raise InputError("malformed %s: line %d has %d fields, "
+                                     "header has %d"
+                                     % (path, line, len(row), ncols))
+                try:
+                    vals = [float(row[i]) for i in numeric]
+                except ValueError:
+                    raise InputError("malformed %s: non-numeric value on "
+                                     "line %d" % (path, line))
+                if not all(math.isfinite(v) for v in vals):
+                    raise InputError("malformed %s: non-finite value on "
+                                     "line %d" % (path, line))
+                rows.append(vals)
+    except (OSError, UnicodeDecodeError, csv.Error) as e:
+        raise InputError("cannot read %s: %s" % (path, e))
+    if not rows:
+        raise InputError("malformed %s: no data rows" % path)
+    a = np.asarray(rows, dtype=float)
+    k = len(ids)
+    return {
+        "t": a[:, 0],
+        "cf": a[:, 1:3],
+        "dog": a[:, 3:5],
+        "sheep": a[:, 5:5 + 2 * k].reshape(len(a), k, 2),
+        "sheep_ids": ids,
+    }
+
+
+def formation_edges(plan_path, edges, sheep_ids):
+    """Edges as pairs of column indices into the sheep array."""
+    k = len(sheep_ids)
+    if edges is None:
+        if k < 2:
+            return []
+        if k == 2:
+            return [(0, 1)]
+        return [(i, (i + 1) % k) for i in range(k)]
+    pairs = []
+    for e in edges:
+        if (not isinstance(e, list) or len(e) != 2
+                or not all(isinstance(v, int) and not isinstance(v, bool)
+                           for v in e)):
+            raise InputError("malformed %s: edges must be a list of [i, j] "
+                             "integer sheep ids" % plan_path)
+        pairs.append((e[0], e[1]))
+    pos = {sid: n for n, sid in enumerate(sheep_ids)}
+    flat = [v for p in pairs for v in p]
+    # Ids normally match the CSV numbering (s1, s2, ...); accept 0-based ids
+    # when they are clearly 0-based (a 0 appears and the CSV has no s0).
+    if flat and 0 in flat and 0 not in pos:
+        pos = {n: n for n in range(k)}
+    for i, j in pairs:
+        if i not in pos or j not in pos:
+            raise InputError("malformed %s: edge [%d, %d] names a sheep that "
+                             "is not in trajectory.csv" % (plan_path, i, j))
+    return [(pos[i], pos[j]) for i, j in pairs]
+
+
+# --------------------------------------------------------------------------
+# drawing
+
+
+def _subsample(xy):
+    n = len(xy)
+    if n <= MAX_TRACK_POINTS:
+        return xy
+    idx = np.unique(np.r_[np.linspace(0, n - 1, MAX_TRACK_POINTS).astype(int),
+                          n - 1])
+    return xy[idx]
+
+
+def snapshot_indices(t):
+    if len(t) == 1:
+        return [0]
+    targets = np.linspace(t[0], t[-1], N_SNAPSHOTS)
+    idx = [int(np.argmin(np.abs(t - x))) for x in targets]
+    idx[0], idx[-1] = 0, len(t) - 1
+    out = []
+    for i in idx:
+        if i not in out:
+            out.append(i)
+    return out
+
+
+def make_title(scenario, summary):
+    if not summary:
+        return "%s" % scenario
+    parts = []
+    reached = summary.get("reached_goal")
+    sim_t = summary.get("sim_time_s")
+    if reached is True:
+        if _is_num(sim_t):
+            parts.append("reached goal in %.1f s" % sim_t)
+        else:
+            parts.append("reached goal")
+    elif reached is False:
+        parts.append("did not reach the goal")
+    md = summary.get("max_distortion")
+    if _is_num(md):
+        parts.append("max distortion %.3f" % md)
+    return "%s: %s" % (scenario, ", ".join(parts)) if parts else scenario
+
+
+def plot(plan, traj, summary, edges, out_path):
+    ax_x, ax_y, ax_l, ax_w = plan["arena"]
+    eps = plan["eps"]
+
+    fig, ax = plt.subplots(figsize=(7, 7), dpi=120)
+    ax.set_xlim(ax_x, ax_x + ax_l)
+    ax.set_ylim(ax_y, ax_y + ax_w)
+    ax.set_aspect("equal", adjustable="box")
+    for s in ax.spines.values():
+        s.set_linewidth(0.8)
+
+    # eps margins: arena band (clipped to the arena by the axes) + grown
+    # obstacles, all opaque so overlaps do not darken.
+    grey = dict(facecolor=MARGIN_GREY, edgecolor="none", zorder=1)
+    if eps > 0:
+        b = min(eps, ax_l / 2.0, ax_w / 2.0)
+        for r in ((ax_x, ax_y, ax_l, b), (ax_x, ax_y + ax_w - b, ax_l, b),
+                  (ax_x, ax_y, b, ax_w), (ax_x + ax_l - b, ax_y, b, ax_w)):
+            ax.add_patch(Rectangle((r[0], r[1]), r[2], r[3], **grey))
+        for ox, oy, ol, ow in plan["obstacles"]:
+            ax.add_patch(Rectangle((ox - eps, oy - eps), ol + 2 * eps,
+                                   ow + 2 * eps, **grey))
+    for ox, oy, ol, ow in plan["obstacles"]:
+        ax.add_patch(Rectangle((ox, oy), ol, ow, facecolor="black",
+                               edgecolor="none", zorder=2))
+
+    # plan: A* path and waypoints
+    if plan["path"]:
+        p = np.asarray(plan["path"])
+        ax.plot(p[:, 0], p[:, 1], linestyle=(0, (4, 3)), linewidth=1.0,
+                color=PATH_COLOUR, zorder=3)
+    if plan["waypoints"]:
+        w = np.asarray(plan["waypoints"])
+        ax.plot(w[:, 0], w[:, 1], linestyle="none", marker="s", markersize=7,
+                markerfacecolor="none", markeredgecolor="black",
+                markeredgewidth=1.0, zorder=6)
+
+    # tracks
+    dog = _subsample(traj["dog"])
+    ax.plot(dog[:, 0], dog[:, 1], color=DOG_COLOUR, linewidth=0.7,
+            alpha=0.85, zorder=4)
+    cf = _subsample(traj["cf"])
+    ax.plot(cf[:, 0], cf[:, 1], color="black", linewidth=1.4, zorder=5)
+
+    # formation and sheepdog at a few instants
+    sheep = traj["sheep"]
+    span = float(traj["t"][-1] - traj["t"][0])
+    tfmt = "t=%.0f s" if span >= 10 else ("t=%.1f s" if span >= 1
+                                          else "t=%.2f s")
+    for i in snapshot_indices(traj["t"]):
+        pts = sheep[i]
+        for a, b in edges:
+            ax.plot([pts[a, 0], pts[b, 0]], [pts[a, 1], pts[b, 1]],
+                    color=EDGE_COLOUR, linewidth=0.8, zorder=7)
+        if len(pts):
+            ax.plot(pts[:, 0], pts[:, 1], linestyle="none", marker="o",
+                    markersize=4.5, color=SHEEP_COLOUR,
+                    markeredgecolor=EDGE_COLOUR, markeredgewidth=0.5,
+                    zorder=8)
+            ax.annotate(tfmt % traj["t"][i],
+                        xy=(pts[:, 0].mean(), pts[:, 1].max()),
+                        xytext=(0, 5), textcoords="offset points",
+                        ha="center", va="bottom", fontsize=7,
+                        color=EDGE_COLOUR, zorder=10)
+        ax.plot(traj["dog"][i, 0], traj["dog"][i, 1], linestyle="none",
+                marker="D", markersize=4.5, color=DOG_COLOUR,
+                markeredgecolor="white", markeredgewidth=0.4, zorder=8)
+
+    sx, sy = plan["start"]
+    gx, gy = plan["goal"]
+    ax.plot(sx, sy, linestyle="none", marker="^", markersize=10,
+            color="#2ca02c", markeredgecolor="black", markeredgewidth=0.6,
+            zorder=5.5)
+    ax.plot(gx, gy, linestyle="none", marker="*", markersize=14,
+            color="#d62728", markeredgecolor="black", markeredgewidth=0.6,
+            zorder=5.5)
+
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    scenario = plan["scenario"] or (summary or {}).get("scenario") or "run"
+    ax.set_title(make_title(scenario, summary), fontsize=11)
+
+    n_snap = len(snapshot_indices(traj["t"]))
+    handles = []
+    if plan["obstacles"]:
+        handles.append(Patch(facecolor="black", label="obstacle"))
+    if eps > 0:
+        handles.append(Patch(facecolor=MARGIN_GREY,
+                             label="eps margin (%.2g m)" % eps))
+    if plan["path"]:
+        handles.append(Line2D([], [], color=PATH_COLOUR,
+                              linestyle=(0, (4, 3)), linewidth=1.0,
+                              label="A* path"))
+    if plan["waypoints"]:
+        handles.append(Line2D([], [], linestyle="none", marker="s",
+                              markersize=7, markerfacecolor="none",
+                              markeredgecolor="black", label="waypoint"))
+    handles += [
+        Line2D([], [], color="black", linewidth=1.4, label="$c_F$ track"),
+        Line2D([], [], color=DOG_COLOUR, linewidth=0.7,
+               label="sheepdog track"),
+    ]
+    if traj["sheep_ids"]:
+        handles.append(Line2D([], [], color=EDGE_COLOUR, linewidth=0.8,
+                              marker="o", markersize=4.5,
+                              markerfacecolor=SHEEP_COLOUR,
+                              markeredgecolor=EDGE_COLOUR,
+                              markeredgewidth=0.5,
+                              label="formation (%d instant%s)"
+                              % (n_snap, "" if n_snap == 1 else "s")))
+    handles += [
+        Line2D([], [], linestyle="none", marker="D", markersize=4.5,
+               color=DOG_COLOUR, label="sheepdog"),
+        Line2D([], [], linestyle="none", marker="^", markersize=9,
+               color="#2ca02c", markeredgecolor="black",
+               markeredgewidth=0.6, label="start"),
+        Line2D([], [], linestyle="none", marker="*", markersize=12,
+               color="#d62728", markeredgecolor="black",
+               markeredgewidth=0.6, label="goal"),
+    ]
+    ax.legend(handles=handles, loc="upper center",
+              bbox_to_anchor=(0.5, -0.09), ncol=4, fontsize=8,
+              frameon=False, handlelength=2.2, columnspacing=1.2)
+
+    fig.tight_layout()
+    out_dir = os.path.dirname(os.path.abspath(out_path))
+    os.makedirs(out_dir, exist_ok=True)
+    fig.savefig(out_path, dpi=120)
+    plt.close(fig)
+
+
+# --------------------------------------------------------------------------
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(
+        prog=PROG, description="Plot a herd run (XY trajectory picture).")
+    ap.add_argument("run_dir", metavar="RUN_DIR",
+                    help="directory holding plan.json and trajectory.csv")
+    ap.add_argument("--out", metavar="FILE",
+                    help="output image (default RUN_DIR/trajectory.png)")
+    args = ap.parse_args(argv)
+
+    run_dir = args.run_dir
+    out_path = args.out or os.path.join(run_dir, "trajectory.png")
+    try:
+        if not os.path.isdir(run_dir):
+            raise InputError("missing run directory: %s" % run_dir)
+        plan_path = os.path.join(run_dir, "plan.json")
+        plan = load_plan(plan_path)
+        traj = load_trajectory(os.path.join(run_dir, "trajectory.csv"))
+        summary = _load_json(os.path.join(run_dir, "summary.json"),
+                             required=False)
+        edges = formation_edges(plan_path, plan["edges"], traj["sheep_ids"])
+    except InputError as e:
+        print("%s: %s" % (PROG, e), file=sys.stderr)
+        return 2
+    plot(plan, traj, summary, edges, out_path)
+    print(out_path)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -10,7 +10,7 @@ add_executable(herd_unit_tests
   unit/test_world_model.cpp
   unit/test_scenario.cpp
 )
-target_link_libraries(herd_unit_tests PRIVATE herd_core GTest::gtest_main)
+target_link_libraries(herd_unit_tests PRIVATE herd_core GTest::gmock GTest::gtest_main)
 target_compile_definitions(herd_unit_tests PRIVATE
   HERD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   HERD_TEST_RESOURCES="${CMAKE_CURRENT_SOURCE_DIR}/resources")

@@ -201,12 +201,15 @@ int WorldApp::run() {
       std::this_thread::sleep_until(next_tick);
       next_tick += period;
     }
+    if (world_.tick() >= max_ticks) {
+      recorder_.row(world_, phase_, waypoint_);
+      return finish("max_time reached", kExitNotReached, false);
+    }
     const TickOutcome o =
         options_.mode == TimeMode::Lockstep ? collect_lockstep() : collect_realtime();
     recorder_.row(world_, o.phase, o.waypoint);
     if (o.phase == Phase::Done) return finish("goal reached", kExitGoalReached, true);
     if (o.phase == Phase::Stalled) return finish("the sheepdog stalled", kExitNotReached, false);
-    if (world_.tick() >= max_ticks) return finish("max_time reached", kExitNotReached, false);
     const StepOutcome step = world_.step();
     for (int id = 0; id < agents_; ++id) {
       const bool hit = std::find(step.contacts.begin(), step.contacts.end(), id) != step.contacts.end();

@@ -25,6 +25,9 @@ nlohmann::json plan_json(const Scenario& s) {
   j["path"] = centres(s.map, s.plan.path);
   j["path_length_m"] = s.plan.path_length_m;
   j["waypoints"] = centres(s.map, s.plan.waypoints);
+  auto edges = nlohmann::json::array();
+  for (const Edge& e : s.formation.edges) edges.push_back({e.from, e.to});
+  j["edges"] = edges;
   j["arena"] = rect_json(s.def.arena);
   auto obstacles = nlohmann::json::array();
   for (const Rect& r : s.def.obstacles) obstacles.push_back(rect_json(r));
