@@ -163,8 +163,9 @@ int run_ping(int domain, const Options& o) {
   }
   spdlog::info("matched both ways on domain {}; {} warm-up + {} samples", domain, o.warmup, o.samples);
 
-  std::vector<double> rtt_us, wake_us, turnaround_us;
+  std::vector<double> rtt_us, wake_us, turnaround_us, write_us;
   rtt_us.reserve(o.samples);
+  write_us.reserve(o.samples);
   wake_us.reserve(o.samples);
   turnaround_us.reserve(o.samples);
   std::uint64_t resends = 0, lost_measured = 0;
@@ -185,8 +186,10 @@ int run_ping(int domain, const Options& o) {
     // discovered separately, and the topics are volatile): resend until the echo comes back.
     bool ok = false;
     for (int attempt = 0; !ok && !herd::stop_requested(); ++attempt) {
-      ping.world_sent_ns(now_ns());
+      const std::int64_t sent = now_ns();
+      ping.world_sent_ns(sent);
       writer.write(ping);
+      const std::int64_t written = now_ns();
       std::unique_lock<std::mutex> lock(mutex);
       ok = cv.wait_for(lock, echo_timeout, [&] { return arrived; });
       if (ok) {
@@ -195,6 +198,7 @@ int run_ping(int domain, const Options& o) {
           rtt_us.push_back(rtt_ns / 1e3);
           wake_us.push_back((woke - arrived_ns) / 1e3);
           turnaround_us.push_back(turnaround_ns / 1e3);
+          write_us.push_back((written - sent) / 1e3);
         } else if (k >= o.warmup) {
           ++lost_measured;  // a measured ping that needed a resend: its round trip is not kept
         }
@@ -226,9 +230,11 @@ int run_ping(int domain, const Options& o) {
   out["type"] = "herd::msg::Command";
   out["note"] = "rtt stamped in ping's DDS listener (as the world stamps commands); "
                 "wake = listener notify -> ping main thread running; "
-                "pong_turnaround = pong take -> echo write (pong clock)";
+                "pong_turnaround = pong take -> echo write (pong clock); "
+                "write = DataWriter::write() call on ping";
   out["wake"] = stats_us(wake_us);
   out["pong_turnaround"] = stats_us(turnaround_us);
+  out["write"] = stats_us(write_us);
   std::cout << out.dump() << std::endl;
   if (herd::stop_requested()) return herd::kExitRuntime;
   return rtt_us.empty() ? herd::kExitRuntime : herd::kExitGoalReached;

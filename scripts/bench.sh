@@ -5,7 +5,8 @@
 #   (c) a table, the targets (PASS/FAIL each) and $BUILD_DIR/bench-results.json.
 # Exit status: 0 when every target is met, 1 otherwise (or when a step failed).
 #
-# Environment: BUILD_DIR (default build), PINGPONG_DOMAIN (150), RUN_DOMAIN (151),
+# Environment: BUILD_DIR (default build), BENCH_TARGETS (the five binaries; "all": everything),
+# PINGPONG_DOMAIN (150), RUN_DOMAIN (151),
 # PINGPONG_SAMPLES (5000), PINGPONG_WARMUP (200), SCENARIO (scenarios/open_field.yaml).
 set -euo pipefail
 
@@ -41,6 +42,22 @@ KERNEL="$(uname -sr)"
 echo "== herd benchmark =="
 echo "machine   $NPROC CPUs, $CPU_MODEL"
 echo "kernel    $KERNEL"
+LOAD_START="$(cut -d' ' -f1-3 /proc/loadavg)"
+echo "load      $LOAD_START (1/5/15 min)"
+# Two cores are shared by six herd processes: anything else busy skews every figure below.
+cpu_busy_pct() {  # share of all CPUs busy over one second, from /proc/stat
+  local a b
+  a=($(head -1 /proc/stat)); sleep 1; b=($(head -1 /proc/stat))
+  local idle=$(( (b[4] + b[5]) - (a[4] + a[5]) )) total=0 i
+  for i in 1 2 3 4 5 6 7 8; do total=$(( total + b[i] - a[i] )); done
+  [ "$total" -gt 0 ] && echo $(( 100 * (total - idle) / total )) || echo 0
+}
+BUSY_START="$(cpu_busy_pct)"
+echo "busy      ${BUSY_START}% of the CPUs over the last second, before the benchmark"
+OTHERS="$(ps -eo pcpu=,comm= --sort=-pcpu | awk '$1 >= 20 && $2 != "ps" {printf "%s%s (%s%%)", sep, $2, $1; sep=", "}')"
+if [ "$BUSY_START" -ge 10 ] || [ -n "$OTHERS" ]; then
+  echo "warning   the machine is not idle${OTHERS:+ ($OTHERS)}: the figures below will be skewed"
+fi
 echo "build     $BUILD_DIR"
 echo
 
@@ -53,9 +70,13 @@ if [ ! -f "$BUILD_DIR/CMakeCache.txt" ]; then
     { cat "$BUILD_DIR.configure.log"; exit 1; }
   rm -f "$BUILD_DIR.configure.log"
 fi
-echo "-- building (cmake --build, -j2)"
+# Only what the benchmark runs (a no-op when up to date); BENCH_TARGETS=all builds everything.
+BENCH_TARGETS="${BENCH_TARGETS:-herd herd-world herd-sheep herd-sheepdog herd-pingpong}"
+TARGET_ARGS=()
+[ "$BENCH_TARGETS" = all ] || TARGET_ARGS=(--target $BENCH_TARGETS)
+echo "-- building (cmake --build -j2 ${TARGET_ARGS[*]})"
 BUILD_LOG="$(mktemp)"
-if ! cmake --build "$BUILD_DIR" -j2 >"$BUILD_LOG" 2>&1; then
+if ! cmake --build "$BUILD_DIR" -j2 "${TARGET_ARGS[@]}" >"$BUILD_LOG" 2>&1; then
   tail -n 40 "$BUILD_LOG"; rm -f "$BUILD_LOG"; echo "build failed"; exit 1
 fi
 rm -f "$BUILD_LOG"
@@ -96,15 +117,20 @@ shm_clean
 
 # --- (c) table, targets, JSON -------------------------------------------------------------------
 set +e
+LOAD_END="$(cut -d' ' -f1-3 /proc/loadavg)"
+BENCH_BUSY="$BUSY_START" BENCH_LOAD_START="$LOAD_START" BENCH_LOAD_END="$LOAD_END" BENCH_OTHERS="$OTHERS" \
 BENCH_NPROC="$NPROC" BENCH_CPU="$CPU_MODEL" BENCH_KERNEL="$KERNEL" BENCH_PING_RC="$PING_RC" \
 BENCH_PONG_RC="$PONG_RC" BENCH_RUN_RC="$RUN_RC" BENCH_WORK="$WORK" BENCH_RUN_DIR="$RUN_DIR" \
 BENCH_SCENARIO="$SCENARIO" BENCH_PP_DOMAIN="$PINGPONG_DOMAIN" BENCH_RUN_DOMAIN="$RUN_DOMAIN" \
 "$PYTHON" - "$WORK/pingpong.json" "$RUN_DIR/summary.json" "$BUILD_DIR/bench-results.json" <<'PY'
-import json, sys, os
+import json, os, re, sys
 
 pp_file, summary_file, out_file = sys.argv[1:4]
 E = os.environ
-machine = {"nproc": int(E["BENCH_NPROC"]), "cpu_model": E["BENCH_CPU"], "kernel": E["BENCH_KERNEL"]}
+machine = {"nproc": int(E["BENCH_NPROC"]), "cpu_model": E["BENCH_CPU"], "kernel": E["BENCH_KERNEL"],
+           "loadavg_start": E["BENCH_LOAD_START"], "loadavg_end": E["BENCH_LOAD_END"],
+           "cpu_busy_pct_before": int(E["BENCH_BUSY"]),
+           "busy_processes_at_start": E["BENCH_OTHERS"]}
 steps = {"pingpong_exit": int(E["BENCH_PING_RC"]), "pong_exit": int(E["BENCH_PONG_RC"]),
          "herd_run_exit": int(E["BENCH_RUN_RC"]), "work_dir": E["BENCH_WORK"],
          "run_dir": E["BENCH_RUN_DIR"], "scenario": E["BENCH_SCENARIO"],
@@ -169,7 +195,7 @@ def target(name, ok, value, limit):
 
 target("per-tick round trip p50 <= 2 x ping-pong p50", ratio is not None and ratio <= 2.0, ratio, 2.0)
 target("real-time factor >= 20", rtf is not None and rtf >= 20.0, rtf, 20.0)
-sheep = {n: v for n, v in rss_mb.items() if n.startswith("sheep")}
+sheep = {n: v for n, v in rss_mb.items() if re.fullmatch(r"sheep-\d+", n)}
 if not sheep:
     target("each sheep peak RSS <= 40 MiB", False, None, 40.0)
 for name, mb in sheep.items():

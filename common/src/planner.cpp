@@ -127,8 +127,9 @@ std::vector<CellIndex> astar(const GridMap& map, CellIndex start, CellIndex goal
       open.push({gv + hv, hv, counter++, id(v)});
     }
   }
-  throw PlanError(PlanFailure::NoPath, "no path from " + describe_cell(map, "start", start) +
-                                           " to " + describe_cell(map, "goal", goal));
+  throw PlanError(PlanFailure::NoPath, "the white cells reachable from start cell (" + std::to_string(start.i) +
+                                           ", " + std::to_string(start.j) + ") do not include goal cell (" +
+                                           std::to_string(goal.i) + ", " + std::to_string(goal.j) + ")");
 }
 
 double path_length(const std::vector<CellIndex>& path) {

@@ -285,9 +285,9 @@ TEST(PushingVelocity, OutsideTwoRClosesIn) {
 TEST(PushingVelocity, OffAxisConfiguration) {
   // c_F (0,0), p_d (0,5), R 1, eta_bar 1.5, dog (3, 0):
   // mu' = -unit(-3, 5) = (3, -5)/sqrt 34 = (0.514496, -0.857493); xi = 1.5 unit(-3, 0) = (-1.5, 0);
-  // lambda 0 (3 >= 2). Sum (-0.985504, -0.857493), norm sqrt(0.971218 + 0.735294) = 1.306335;
-  // unit (-0.754407, -0.656412).
-  expect_vec(pushing_velocity({3.0, 0.0}, {0.0, 0.0}, {0.0, 5.0}, 1.0, 1.5, 1.0), -0.754407, -0.656412,
+  // lambda 0 (3 >= 2). Sum (-0.985504, -0.857493), norm sqrt(0.971219 + 0.735294) = 1.306336;
+  // unit (-0.754404, -0.656411).
+  expect_vec(pushing_velocity({3.0, 0.0}, {0.0, 0.0}, {0.0, 5.0}, 1.0, 1.5, 1.0), -0.754404, -0.656411,
              1e-6);
 }
 
