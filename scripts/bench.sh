@@ -96,6 +96,8 @@ PONG_PID=$!
 PING_RC=0
 "$BIN/herd-pingpong" --role ping --domain "$PINGPONG_DOMAIN" --samples "$PINGPONG_SAMPLES" \
   --warmup "$PINGPONG_WARMUP" --log-level warn >"$WORK/pingpong.json" 2>"$WORK/ping.log" || PING_RC=$?
+# pong leaves on ping's "done"; if ping failed, it would otherwise wait for its idle timeout.
+[ "$PING_RC" -eq 0 ] || kill -TERM "$PONG_PID" 2>/dev/null || true
 PONG_RC=0
 wait "$PONG_PID" || PONG_RC=$?
 PONG_PID=""

@@ -33,6 +33,8 @@ struct BadCase {
   const char* field;  // must appear in the message
 };
 
+void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
+
 class BadInput : public ::testing::TestWithParam<BadCase> {};
 
 TEST_P(BadInput, EveryEntryPointExitsTwoNamingFileAndField) {
