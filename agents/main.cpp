@@ -2,6 +2,8 @@
 // scenario topic. It reads its own observation and writes its own velocity command.
 #include "herd/dds/agent_session.hpp"
 #include "herd/dds/convert.hpp"
+#include "herd/dds/fault_transport.hpp"
+#include "herd/dds/node.hpp"
 #include "herd/dds/process.hpp"
 #include "herd/dds/topics.hpp"
 #include "herd/sheep_controller.hpp"
@@ -24,7 +26,9 @@ int main(int argc, char** argv) {
   try {
     setup_logging(herd::dds::agent_name(id), common.log_level);
     install_stop_signals();
-    herd::dds::AgentSession session(resolve_domain(common), id);
+    herd::dds::install_partition_signals();
+    herd::dds::AgentSession session(resolve_domain(common), id,
+                                    resolve_node_options(common, herd::dds::agent_name(id)));
     const Scenario& scenario = session.wait_for_scenario(std::chrono::milliseconds(long(wait_s * 1000)));
     const SheepController law(scenario.formation, id, scenario.def.control, scenario.def.max_speed_of(id));
     spdlog::info("sheep {} is a {}", id, to_string(law.role()));

@@ -74,10 +74,10 @@ int run_pong(int domain, const Options& o) {
   std::uint64_t echoed = 0;
   std::int64_t last_rx_ns = 0;
 
-  auto& writer = node.writer<herd::msg::CommandPubSubType>(kPongTopic, hdds::kCommandWriter);
+  auto& writer = node.writer<herd::msg::CommandPubSubType>(kPongTopic, node.per_tick(hdds::kCommandWriter));
   herd::msg::Command echo;
   node.reader<herd::msg::CommandPubSubType>(
-      kPingTopic, hdds::kObservationReader,
+      kPingTopic, node.per_tick(hdds::kObservationReader),
       [&](herd::msg::Command& in, const hdds::fdds::SampleInfo&) {
         const std::int64_t received = now_ns();
         if (in.tick() == kDoneTick) {
@@ -142,9 +142,9 @@ int run_ping(int domain, const Options& o) {
   bool arrived = false;
   std::int64_t rtt_ns = 0, turnaround_ns = 0, arrived_ns = 0;
 
-  auto& writer = node.writer<herd::msg::CommandPubSubType>(kPingTopic, hdds::kObservationWriter);
+  auto& writer = node.writer<herd::msg::CommandPubSubType>(kPingTopic, node.per_tick(hdds::kObservationWriter));
   auto& reader = node.reader<herd::msg::CommandPubSubType>(
-      kPongTopic, hdds::kCommandReader, [&](herd::msg::Command& in, const hdds::fdds::SampleInfo&) {
+      kPongTopic, node.per_tick(hdds::kCommandReader), [&](herd::msg::Command& in, const hdds::fdds::SampleInfo&) {
         const std::int64_t received = now_ns();
         std::lock_guard<std::mutex> lock(mutex);
         if (in.tick() != awaited || arrived) return;  // a stale echo of a resent ping
@@ -226,7 +226,7 @@ int run_ping(int domain, const Options& o) {
   out["wall_time_s"] = wall_s;
   out["domain"] = domain;
   out["topic"] = kPingTopic + " -> " + kPongTopic;
-  out["profiles"] = hdds::kObservationWriter + " / " + hdds::kCommandWriter;
+  out["profiles"] = "reliable." + hdds::kObservationWriter + " / reliable." + hdds::kCommandWriter;
   out["type"] = "herd::msg::Command";
   out["note"] = "rtt stamped in ping's DDS listener (as the world stamps commands); "
                 "wake = listener notify -> ping main thread running; "

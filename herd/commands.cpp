@@ -1,6 +1,7 @@
 // The subcommands of `herd`: run, plan, check.
 #include "commands.hpp"
 
+#include "fault_scheduler.hpp"
 #include "supervisor.hpp"
 
 #include "herd/dds/process.hpp"
@@ -18,6 +19,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 #include <thread>
 
 namespace herd::cli {
@@ -147,24 +149,66 @@ int run(const RunOptions& o) {
     return kExitRuntime;
   }
 
+  // The fault plan: a --faults file wins over the scenario's section. Every process gets the
+  // same file, so that each applies the rules for the links that end at it.
+  std::optional<FaultPlan> plan;
+  try {
+    const auto names = process_names(static_cast<int>(scenario->formation.ids.size()));
+    if (!o.faults.empty()) {
+      std::ifstream in(o.faults);
+      if (!in) throw ScenarioError(o.faults, "(file)", "cannot read the fault plan");
+      std::ostringstream text;
+      text << in.rdbuf();
+      plan = parse_fault_file(text.str(), o.faults, names);
+    } else if (!scenario->def.faults.empty()) {
+      plan = scenario->def.faults;
+    }
+    if (plan)
+      for (const PartitionFault& p : plan->partitions)
+        for (const std::string& name : p.processes)
+          if (name == "world")
+            throw ScenarioError(o.faults.empty() ? o.scenario : o.faults, "faults.partitions",
+                                "the world cannot be partitioned: its clock drives the fault schedule");
+  } catch (const ScenarioError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitBadInput;
+  }
+  std::vector<std::string> shared{"--domain", std::to_string(domain)};
+  if (!o.qos.empty()) shared.insert(shared.end(), {"--qos", o.qos});
+  if (o.udp) shared.push_back("--udp");
+  if (plan) {
+    const fs::path file = dir / "faults.yaml";
+    std::ofstream(file) << to_yaml(*plan);
+    shared.insert(shared.end(), {"--faults", file.string()});
+  }
+  auto with_shared = [&shared](std::vector<std::string> argv) {
+    argv.insert(argv.end(), shared.begin(), shared.end());
+    return argv;
+  };
+
   const fs::path bin = exe_dir();
-  const std::string d = std::to_string(domain);
   Supervisor sup;
+  std::map<std::string, Child> templates;
   try {
     std::vector<std::string> world{(bin / "herd-world").string(), "--scenario", o.scenario, "--out",
-                                   dir.string(), "--domain", d, "--log-level", o.log_level,
+                                   dir.string(), "--log-level", o.log_level,
                                    "--startup-timeout", std::to_string(o.startup_timeout_s)};
     if (!o.mode.empty()) world.insert(world.end(), {"--mode", o.mode});
-    sup.start({"world", world, ""});
-    sup.start({"sheepdog",
-               {(bin / "herd-sheepdog").string(), "--domain", d, "--log-level", o.agent_log_level},
-               (dir / "logs" / "sheepdog.log").string()});
+    if (!o.miss_policy.empty()) world.insert(world.end(), {"--miss-policy", o.miss_policy});
+    std::vector<Child> children{{"world", with_shared(world), ""},
+                                {"sheepdog",
+                                 with_shared({(bin / "herd-sheepdog").string(), "--log-level", o.agent_log_level}),
+                                 (dir / "logs" / "sheepdog.log").string()}};
     for (int id : scenario->formation.ids) {
       const std::string name = dds::agent_name(id);
-      sup.start({name,
-                 {(bin / "herd-sheep").string(), "--id", std::to_string(id), "--domain", d, "--log-level",
-                  o.agent_log_level},
-                 (dir / "logs" / (name + ".log")).string()});
+      children.push_back({name,
+                          with_shared({(bin / "herd-sheep").string(), "--id", std::to_string(id), "--log-level",
+                                       o.agent_log_level}),
+                          (dir / "logs" / (name + ".log")).string()});
+    }
+    for (const Child& c : children) {
+      templates[c.name] = c;
+      sup.start(c);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
@@ -174,10 +218,15 @@ int run(const RunOptions& o) {
   spdlog::info("started the world, the sheepdog and {} sheep on domain {}; outputs in {}",
                scenario->formation.ids.size(), domain, dir.string());
 
+  std::unique_ptr<FaultScheduler> faults;
+  if (plan && (!plan->crashes.empty() || !plan->partitions.empty()))
+    faults = std::make_unique<FaultScheduler>(*plan, domain, templates);
+
   int code = kExitRuntime;
   std::string failure;
   bool world_done = false;
   while (!world_done) {
+    const bool faults_ahead = faults && faults->poll(sup);
     if (stop_requested()) {
       failure = "stopped by a signal";
       spdlog::warn("stopping every process");
@@ -188,6 +237,8 @@ int run(const RunOptions& o) {
         world_done = true;
         code = world_exit_code(c.status);
         if (!WIFEXITED(c.status)) failure = "the world died: " + describe_status(c.status);
+      } else if (faults && faults->planned_death(c.name)) {
+        spdlog::info("{} ended as the fault plan says: {}", c.name, describe_status(c.status));
       } else if (failure.empty() && !(WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0)) {
         // Status 0 is an agent that saw the world's end announcement before the world exited.
         failure = c.name + " died: " + describe_status(c.status);
@@ -195,7 +246,8 @@ int run(const RunOptions& o) {
       }
     }
     if (!failure.empty()) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    // Faults act on the simulated clock, which runs fast in lockstep: look often while any is ahead.
+    std::this_thread::sleep_for(std::chrono::milliseconds(faults_ahead ? 1 : 20));
   }
   if (!failure.empty()) {
     sup.stop_all(3000);

@@ -15,6 +15,10 @@ struct RunOptions {
   std::string agent_log_level = "info";  ///< the agents' (their logs go to DIR/logs/)
   double startup_timeout_s = 30.0;
   bool plot = true;
+  std::string faults;             ///< fault plan file; wins over the scenario's `faults:` section
+  std::string qos;                ///< QoS set of the per-tick topics (empty: $HERD_QOS, else reliable)
+  std::string miss_policy;        ///< lockstep: hold or zero (empty: the scenario's)
+  bool udp = false;               ///< UDP only (always on when a fault plan is in force)
 };
 
 int run(const RunOptions& options);

@@ -1,6 +1,7 @@
 // herd: the user's command. `herd run` starts and supervises one process per agent and the
 // world; `herd plan` and `herd check` work on a scenario file without DDS.
 #include "commands.hpp"
+#include "sweep.hpp"
 
 #include "herd/dds/process.hpp"
 
@@ -25,6 +26,20 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--startup-timeout", run.startup_timeout_s, "seconds to wait for every agent")
       ->capture_default_str();
   run_cmd->add_flag("!--no-plot", run.plot, "do not draw trajectory.png");
+  run_cmd->add_option("--faults", run.faults, "fault plan file (wins over the scenario's faults: section)");
+  run_cmd->add_option("--qos", run.qos, "QoS set of the per-tick topics: reliable (default) or best_effort");
+  run_cmd->add_option("--miss-policy", run.miss_policy, "lockstep: a missing command is held (hold) or zero (zero)")
+      ->check(CLI::IsMember({"hold", "zero"}));
+  run_cmd->add_flag("--udp", run.udp, "UDP only, no shared memory (implied by a fault plan)");
+
+  cli::SweepOptions sweep;
+  auto* sweep_cmd = app.add_subcommand("sweep", "run a grid of experiments (scenario x loss x QoS x seed), compare them");
+  sweep_cmd->add_option("spec", sweep.spec, "sweep YAML file")->required();
+  sweep_cmd->add_option("--out", sweep.out_dir, "sweep directory (default: runs/<name>-<timestamp>/)");
+  sweep_cmd->add_option("--domain-base", sweep.domain_base, "DDS domain of the first run; run k uses base + k")
+      ->check(CLI::Range(0, 199))
+      ->capture_default_str();
+  sweep_cmd->add_option("--jobs", sweep.jobs, "runs at a time")->check(CLI::Range(1, 64))->capture_default_str();
 
   std::string scenario;
   auto* plan_cmd = app.add_subcommand("plan", "print the sheepdog's plan as JSON");
@@ -39,6 +54,7 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : kExitBadInput;
   }
   if (*run_cmd) return cli::run(run);
+  if (*sweep_cmd) return cli::sweep(sweep);
   if (*plan_cmd) return cli::plan(scenario);
   return cli::check(scenario);
 }

@@ -67,6 +67,16 @@ std::vector<Child> Supervisor::reap() {
   return ended;
 }
 
+bool Supervisor::wait_ended(const std::string& name, int timeout_ms) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+  auto it = children_.find(name);
+  while (it != children_.end() && it->second.running && std::chrono::steady_clock::now() < deadline) {
+    reap();
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return it == children_.end() || !it->second.running;
+}
+
 bool Supervisor::any_running() const {
   for (const auto& [name, c] : children_)
     if (c.running) return true;

@@ -37,6 +37,8 @@ class Supervisor {
   bool wait_all(int timeout_ms);
 
   bool any_running() const;
+  /// Waits up to timeout_ms for the named child to end; true when it has.
+  bool wait_ended(const std::string& name, int timeout_ms);
   const std::map<std::string, Child>& children() const { return children_; }
 
  private:

@@ -1,11 +1,13 @@
 #!/usr/bin/python3
-"""Plot one herd run as an XY picture in the style of the paper's Figures 5-6.
+"""Plot one herd run as an XY picture in the style of the paper's Figures 5-6,
+and as a timeline.
 
 Usage:
-    /usr/bin/python3 scripts/plot_run.py RUN_DIR [--out FILE]
+    /usr/bin/python3 scripts/plot_run.py RUN_DIR [--out FILE] [--timeline FILE]
 
 Reads RUN_DIR/plan.json, RUN_DIR/trajectory.csv and (optionally)
-RUN_DIR/summary.json and writes RUN_DIR/trajectory.png (or FILE).
+RUN_DIR/summary.json and writes RUN_DIR/trajectory.png (or FILE) and
+RUN_DIR/timeline.png (or the --timeline FILE).
 
 Drawn: the arena (axes limits), the eps margins (grey: every obstacle grown by
 eps on every side with square corners, plus a band of width eps along the
@@ -15,6 +17,13 @@ the formation and the sheepdog at 5 instants evenly spaced in time, and the
 start and goal.  Formation edges come from plan.json "edges" (pairs of sheep
 ids as numbered in the CSV columns s<id>_x; 0-based ids are accepted too) or,
 without that key, the polygon joining the sheep in id order.
+
+The timeline shows, against simulated time, the distance of c_F to the goal
+and the largest edge distortion |d - d*| / d* (d* taken from the first row of
+trajectory.csv), with the fault windows of summary.json "fault_windows"
+({kind: crash|partition, process or processes, from, to}) shaded, one colour
+per kind and labelled with the process, as Jepsen's plots shade nemesis
+activity.  A run without fault windows gets no shading.
 
 Needs only the standard library, numpy and matplotlib (Agg backend).  Any
 missing or malformed input ends the script with exit status 2 and a single
@@ -398,6 +407,125 @@ def plot(plan, traj, summary, edges, out_path):
 
 
 # --------------------------------------------------------------------------
+# timeline
+
+WINDOW_COLOURS = {"crash": "#d62728", "partition": "#9467bd"}
+OTHER_WINDOW_COLOUR = "#7f7f7f"
+
+
+def edge_distortion(traj, edges):
+    """Largest edge distortion per row; desired distances from row 0."""
+    sheep = traj["sheep"]
+    n = len(sheep)
+    worst = np.zeros(n)
+    for a, b in edges:
+        d = np.linalg.norm(sheep[:, a, :] - sheep[:, b, :], axis=1)
+        d0 = d[0]
+        if not d0 > 1e-12:
+            continue
+        worst = np.maximum(worst, np.abs(d - d0) / d0)
+    return worst
+
+
+def fault_windows(summary, t_end):
+    """[(kind, label, from, to)] from summary.json; malformed entries skipped."""
+    raw = (summary or {}).get("fault_windows")
+    if not isinstance(raw, list):
+        return []
+    out = []
+    for w in raw:
+        if not isinstance(w, dict):
+            continue
+        start = w.get("from")
+        if not _is_num(start):
+            continue
+        end = w.get("to")
+        end = float(end) if _is_num(end) else t_end  # no end: until the run's end
+        if end <= start:
+            continue
+        kind = str(w.get("kind") or "fault")
+        procs = w.get("processes", w.get("process"))
+        if isinstance(procs, list):
+            label = ", ".join(str(p) for p in procs)
+        elif procs is None:
+            label = ""
+        else:
+            label = str(procs)
+        out.append((kind, label, float(start), end))
+    return out
+
+
+def plot_timeline(plan, traj, summary, edges, out_path):
+    t = traj["t"]
+    goal = np.asarray(plan["goal"], dtype=float)
+    dist = np.linalg.norm(traj["cf"] - goal, axis=1)
+    distortion = edge_distortion(traj, edges)
+    t_end = float(t[-1]) if len(t) else 0.0
+    windows = fault_windows(summary, t_end)
+
+    fig, (ax_d, ax_s) = plt.subplots(2, 1, figsize=(9, 5.6), dpi=120,
+                                     sharex=True)
+    step = max(1, len(t) // MAX_TRACK_POINTS)
+    idx = np.unique(np.r_[np.arange(0, len(t), step), len(t) - 1])
+    ax_d.plot(t[idx], dist[idx], color="black", linewidth=1.2)
+    ax_d.set_ylabel("$c_F$ distance to goal [m]")
+    ax_d.set_ylim(bottom=0)
+    # distortion: keep every row's peak, a subsampled line would hide spikes
+    if step > 1:
+        n = (len(t) // step) * step
+        peaks = distortion[:n].reshape(-1, step).max(axis=1)
+        tt = t[:n].reshape(-1, step)[:, 0]
+        if n < len(t):
+            peaks = np.r_[peaks, distortion[n:].max()]
+            tt = np.r_[tt, t[n]]
+        ax_s.plot(tt, peaks, color=EDGE_COLOUR, linewidth=1.0)
+    else:
+        ax_s.plot(t, distortion, color=EDGE_COLOUR, linewidth=1.0)
+    ax_s.set_ylabel("max edge distortion\n|d - d*| / d*")
+    ax_s.set_xlabel("simulated time [s]")
+    ax_s.set_ylim(bottom=0)
+    ax_s.set_xlim(float(t[0]) if len(t) else 0.0, max(t_end, 1e-9))
+
+    kinds = []
+    for kind, label, start, end in windows:
+        colour = WINDOW_COLOURS.get(kind, OTHER_WINDOW_COLOUR)
+        for ax in (ax_d, ax_s):
+            ax.axvspan(start, min(end, t_end) if t_end > start else end,
+                       facecolor=colour, alpha=0.18, edgecolor=colour,
+                       linewidth=0.6, zorder=0)
+        if label:
+            ax_d.text(start, 0.98, " " + label, transform=ax_d.get_xaxis_transform(),
+                      ha="left", va="top", fontsize=7, color=colour,
+                      rotation=90 if (end - start) < 0.08 * max(t_end, 1e-9) else 0,
+                      clip_on=True)
+        if kind not in kinds:
+            kinds.append(kind)
+    for ax in (ax_d, ax_s):
+        ax.grid(True, linewidth=0.4, alpha=0.6)
+
+    handles = [Line2D([], [], color="black", linewidth=1.2,
+                      label="$c_F$ distance to goal"),
+               Line2D([], [], color=EDGE_COLOUR, linewidth=1.0,
+                      label="max edge distortion")]
+    for kind in kinds:
+        handles.append(Patch(facecolor=WINDOW_COLOURS.get(kind, OTHER_WINDOW_COLOUR),
+                             alpha=0.35, label="%s window" % kind))
+    fig.legend(handles=handles, loc="lower center", ncol=len(handles),
+               fontsize=8, frameon=False)
+    scenario = plan["scenario"] or (summary or {}).get("scenario") or "run"
+    title = make_title(scenario, summary)
+    if windows:
+        title += " (%d fault window%s)" % (len(windows),
+                                           "" if len(windows) == 1 else "s")
+    fig.suptitle(title, fontsize=11)
+    fig.tight_layout(rect=(0, 0.05, 1, 1))
+    out_dir = os.path.dirname(os.path.abspath(out_path))
+    os.makedirs(out_dir, exist_ok=True)
+    fig.savefig(out_path, dpi=120)
+    plt.close(fig)
+
+
+# --------------------------------------------------------------------------
 
 
 def main(argv=None):
@@ -407,10 +535,13 @@ def main(argv=None):
                     help="directory holding plan.json and trajectory.csv")
     ap.add_argument("--out", metavar="FILE",
                     help="output image (default RUN_DIR/trajectory.png)")
+    ap.add_argument("--timeline", metavar="FILE",
+                    help="timeline image (default RUN_DIR/timeline.png)")
     args = ap.parse_args(argv)
 
     run_dir = args.run_dir
     out_path = args.out or os.path.join(run_dir, "trajectory.png")
+    timeline_path = args.timeline or os.path.join(run_dir, "timeline.png")
     try:
         if not os.path.isdir(run_dir):
             raise InputError("missing run directory: %s" % run_dir)
@@ -425,6 +556,8 @@ def main(argv=None):
         return 2
     plot(plan, traj, summary, edges, out_path)
     print(out_path)
+    plot_timeline(plan, traj, summary, edges, timeline_path)
+    print(timeline_path)
     return 0
 
 

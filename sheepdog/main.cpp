@@ -2,6 +2,8 @@
 // writes its velocity command and publishes its status (phase, waypoint, plan).
 #include "herd/dds/agent_session.hpp"
 #include "herd/dds/convert.hpp"
+#include "herd/dds/fault_transport.hpp"
+#include "herd/dds/node.hpp"
 #include "herd/dds/process.hpp"
 #include "herd/dds/topics.hpp"
 #include "herd/local_run.hpp"
@@ -21,7 +23,9 @@ int main(int argc, char** argv) {
   try {
     setup_logging("sheepdog", common.log_level);
     install_stop_signals();
-    herd::dds::AgentSession session(resolve_domain(common), kSheepdogId);
+    herd::dds::install_partition_signals();
+    herd::dds::AgentSession session(resolve_domain(common), kSheepdogId,
+                                    resolve_node_options(common, herd::dds::agent_name(kSheepdogId)));
     const Scenario& scenario = session.wait_for_scenario(std::chrono::milliseconds(long(wait_s * 1000)));
     SheepdogController dog(sheepdog_config(scenario), scenario.map);
     spdlog::info("plan: {} waypoints, path {:.2f} m, R_F {:.3f} m, eps {:.2f} m",
@@ -42,7 +46,16 @@ int main(int argc, char** argv) {
     };
     publish_status(0, "started");
 
+    bool resumed = false;
     session.start([&](const msg::Observation& obs, msg::Command& cmd) {
+      if (!resumed) {
+        // A restarted sheepdog carries on from the phase and waypoint the world last heard.
+        resumed = true;
+        dog.restore(static_cast<Phase>(obs.resume_phase()), obs.resume_waypoint());
+        if (obs.tick() > 0)
+          spdlog::info("resumed at t={:.2f}: {} towards waypoint {}", obs.t(), to_string(dog.phase()), dog.waypoint());
+        publish_status(obs.tick(), "resumed");
+      }
       const SheepdogStep step = dog.step(herd::dds::from_msg(obs.self()), herd::dds::from_msg(obs.c_F()), obs.t());
       cmd.velocity(herd::dds::to_msg(step.v));
       cmd.phase(static_cast<std::uint8_t>(step.phase));

@@ -7,7 +7,7 @@
 namespace herd::world {
 
 Inbox::Inbox(int agents)
-    : slot_(agents), newest_(agents), hello_(agents, false), late_(agents, 0) {}
+    : waiting_(agents, false), slot_(agents), newest_(agents), hello_(agents, false), counts_(agents) {}
 
 void Inbox::deliver(const msg::Command& command) {
   const std::int64_t now = now_ns();
@@ -19,31 +19,44 @@ void Inbox::deliver(const msg::Command& command) {
     cv_.notify_all();
     return;
   }
+  counts_[id].commands.received(command.seq());
+  counts_[id].observations.report(command.observations_received(), command.observations_lost());
   newest_[id] = Arrival{command, now};
-  if (command.tick() == expected_ && !slot_[id]) {
+  if (command.tick() == expected_ && waiting_[id] && !slot_[id]) {
     slot_[id] = Arrival{command, now};
     if (--pending_ == 0) cv_.notify_all();
   } else if (command.tick() < expected_) {
-    ++late_[id];
+    late_.push_back(Arrival{command, now});
   }
 }
 
-void Inbox::expect(std::uint64_t tick) {
+void Inbox::expect(std::uint64_t tick, const std::vector<bool>& waiting) {
   std::lock_guard<std::mutex> lock(mutex_);
   expected_ = tick;
-  for (auto& s : slot_) s.reset();
-  pending_ = static_cast<int>(slot_.size());
+  waiting_ = waiting;
+  pending_ = 0;
+  for (std::size_t id = 0; id < slot_.size(); ++id) {
+    slot_[id].reset();
+    pending_ += waiting_[id] ? 1 : 0;
+  }
 }
 
 void Inbox::wait_all(std::chrono::steady_clock::time_point deadline) {
   std::unique_lock<std::mutex> lock(mutex_);
-  cv_.wait_until(lock, deadline, [this] { return pending_ == 0; });
+  cv_.wait_until(lock, deadline, [this] { return pending_ <= 0; });
 }
 
 std::vector<std::optional<Inbox::Arrival>> Inbox::take_expected() {
   std::lock_guard<std::mutex> lock(mutex_);
   auto out = slot_;
   for (auto& s : slot_) s.reset();
+  return out;
+}
+
+std::vector<Inbox::Arrival> Inbox::take_late() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<Arrival> out;
+  out.swap(late_);
   return out;
 }
 
@@ -54,14 +67,16 @@ std::vector<std::optional<Inbox::Arrival>> Inbox::take_newest() {
   return out;
 }
 
-std::vector<bool> Inbox::hellos() const {
+std::vector<Inbox::LinkCounts> Inbox::link_counts() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return hello_;
+  return counts_;
 }
 
-std::vector<std::uint64_t> Inbox::late() const {
+std::vector<bool> Inbox::take_hellos() {
   std::lock_guard<std::mutex> lock(mutex_);
-  return late_;
+  auto out = hello_;
+  std::fill(hello_.begin(), hello_.end(), false);
+  return out;
 }
 
 }  // namespace herd::world

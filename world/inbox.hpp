@@ -1,6 +1,8 @@
 // Where the world collects the agents' commands as they arrive on DDS threads.
 #pragma once
 
+#include "herd/link_stats.hpp"
+
 #include "herd.h"
 
 #include <chrono>
@@ -24,29 +26,39 @@ class Inbox {
   /// Called on a DDS thread for every command.
   void deliver(const msg::Command& command);
 
-  /// Lockstep: forget what was collected and accept only commands tagged `tick`.
-  void expect(std::uint64_t tick);
-  /// Waits until every agent answered the expected tick or the deadline passes.
+  /// Lockstep: accept commands tagged `tick` from the agents marked in `waiting` and forget the
+  /// earlier ones; wait_all returns once all of those arrived or the deadline passed.
+  void expect(std::uint64_t tick, const std::vector<bool>& waiting);
   void wait_all(std::chrono::steady_clock::time_point deadline);
   /// Commands for the expected tick (nullopt: not arrived).
   std::vector<std::optional<Arrival>> take_expected();
+  /// Commands that arrived for an earlier tick than the expected one, since the last call.
+  std::vector<Arrival> take_late();
   /// Realtime: the newest command of each agent not taken yet.
   std::vector<std::optional<Arrival>> take_newest();
 
-  /// Agents that said hello.
-  std::vector<bool> hellos() const;
-  /// Commands that arrived for an earlier tick than expected, per agent.
-  std::vector<std::uint64_t> late() const;
+  /// Agents that said hello since the last call (a restarted agent says it again).
+  std::vector<bool> take_hellos();
+
+  /// Per agent: its command stream as received, and what it reports of our observations. Every
+  /// arrival counts, also those realtime mode never uses.
+  struct LinkCounts {
+    SequenceTracker commands;
+    ReportedCounts observations;
+  };
+  std::vector<LinkCounts> link_counts() const;
 
  private:
   mutable std::mutex mutex_;
   std::condition_variable cv_;
   std::uint64_t expected_ = 0;
   int pending_ = 0;
+  std::vector<bool> waiting_;
   std::vector<std::optional<Arrival>> slot_;
   std::vector<std::optional<Arrival>> newest_;
+  std::vector<Arrival> late_;
   std::vector<bool> hello_;
-  std::vector<std::uint64_t> late_;
+  std::vector<LinkCounts> counts_;
 };
 
 }  // namespace herd::world

@@ -1,6 +1,7 @@
 // herd-world: loads and validates the scenario, then runs the world over DDS (see world_app.hpp).
 #include "world_app.hpp"
 
+#include "herd/dds/fault_transport.hpp"
 #include "herd/dds/process.hpp"
 
 #include <spdlog/spdlog.h>
@@ -20,12 +21,16 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"lockstep", "realtime"}));
   app.add_option("--startup-timeout", options.startup_timeout_s, "seconds to wait for every agent")
       ->capture_default_str();
+  std::string miss_policy;
+  app.add_option("--miss-policy", miss_policy, "lockstep: a missing command is held (hold) or zero (zero)")
+      ->check(CLI::IsMember({"hold", "zero"}));
   add_common_options(app, common);
   CLI11_PARSE(app, argc, argv);
 
   try {
     setup_logging("world", common.log_level);
     install_stop_signals();
+    herd::dds::install_partition_signals();
     options.domain = resolve_domain(common);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
@@ -41,6 +46,14 @@ int main(int argc, char** argv) {
     buf << in.rdbuf();
     text = buf.str();
     scenario.emplace(build_scenario(std::move(def)));
+    options.node = resolve_node_options(common, "world");
+    const auto names = process_names(static_cast<int>(scenario->formation.ids.size()));
+    if (options.node.faults) {
+      // The file wins over the scenario's section; its names must exist in this scenario.
+      options.node.faults = parse_fault_file(to_yaml(*options.node.faults), common.faults, names);
+    } else if (!scenario->def.faults.empty()) {
+      options.node.faults = scenario->def.faults;
+    }
   } catch (const ScenarioError& e) {
     spdlog::error("{}", e.what());
     return kExitBadInput;
@@ -49,6 +62,8 @@ int main(int argc, char** argv) {
   options.mode = mode.empty() ? scenario->def.simulation.mode
                               : (mode == "realtime" ? TimeMode::Realtime : TimeMode::Lockstep);
   options.out_dir = out_dir;
+  if (!miss_policy.empty())
+    scenario->def.simulation.miss_policy = miss_policy == "zero" ? MissPolicy::Zero : MissPolicy::Hold;
 
   try {
     world::WorldApp world(std::move(*scenario), std::move(text), options);

@@ -36,6 +36,8 @@ RunRecorder::RunRecorder(const std::string& dir, const Scenario& scenario) : dir
   write_file(fs::path(dir_) / "plan.json", plan_json(scenario).dump(2) + "\n");
   trajectory_ = open_or_throw(fs::path(dir_) / "trajectory.csv");
   events_ = open_or_throw(fs::path(dir_) / "events.log");
+  latency_ = open_or_throw(fs::path(dir_) / "latency.csv");
+  std::fputs("tick,agent,rtt_us,agent_us,status\n", latency_);
   std::fputs("t,cf_x,cf_y,dog_x,dog_y,phase,waypoint", trajectory_);
   for (int id : scenario.formation.ids) std::fprintf(trajectory_, ",s%d_x,s%d_y", id, id);
   std::fputc('\n', trajectory_);
@@ -44,6 +46,7 @@ RunRecorder::RunRecorder(const std::string& dir, const Scenario& scenario) : dir
 RunRecorder::~RunRecorder() {
   if (trajectory_) std::fclose(trajectory_);
   if (events_) std::fclose(events_);
+  if (latency_) std::fclose(latency_);
 }
 
 void RunRecorder::event(double t, const std::string& text) {
@@ -59,7 +62,19 @@ void RunRecorder::row(const WorldModel& world, Phase phase, std::size_t waypoint
     std::fprintf(trajectory_, ",%.6f,%.6f", world.position(id).x(), world.position(id).y());
   std::fputc('\n', trajectory_);
   // A bounded loss if the world is killed: at most the last 100 rows.
-  if (++rows_ % 100 == 0) std::fflush(trajectory_);
+  if (++rows_ % 100 == 0) {
+    std::fflush(trajectory_);
+    std::fflush(latency_);
+  }
+}
+
+void RunRecorder::latency(std::uint64_t tick, const std::string& agent, double rtt_us, double agent_us,
+                          const char* status) {
+  if (rtt_us < 0)
+    std::fprintf(latency_, "%llu,%s,,,%s\n", static_cast<unsigned long long>(tick), agent.c_str(), status);
+  else
+    std::fprintf(latency_, "%llu,%s,%.1f,%.2f,%s\n", static_cast<unsigned long long>(tick), agent.c_str(), rtt_us,
+                 agent_us, status);
 }
 
 void RunRecorder::summary(const nlohmann::json& summary) {
@@ -69,6 +84,7 @@ void RunRecorder::summary(const nlohmann::json& summary) {
 void RunRecorder::flush() {
   std::fflush(trajectory_);
   std::fflush(events_);
+  std::fflush(latency_);
 }
 
 }  // namespace herd::world

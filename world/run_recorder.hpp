@@ -24,6 +24,10 @@ class RunRecorder {
   void event(double t, const std::string& text);
   /// One row of trajectory.csv for the world's current state.
   void row(const WorldModel& world, Phase phase, std::size_t waypoint);
+  /// One row of latency.csv: tick, agent, rtt_us, agent_us, status (ok, late or lost; a lost
+  /// command has no times).
+  void latency(std::uint64_t tick, const std::string& agent, double rtt_us, double agent_us,
+               const char* status);
   /// summary.json, written to a temporary file and renamed so it is never half there.
   void summary(const nlohmann::json& summary);
   void flush();
@@ -34,6 +38,7 @@ class RunRecorder {
   std::string dir_;
   std::FILE* trajectory_ = nullptr;
   std::FILE* events_ = nullptr;
+  std::FILE* latency_ = nullptr;
   std::uint64_t rows_ = 0;
 };
 

@@ -22,6 +22,10 @@ using Clock = std::chrono::steady_clock;
 namespace {
 // The first ticks include discovery and page faults; like ddsperf, leave them out of latency.
 constexpr std::uint64_t kWarmupTicks = 20;
+// An agent that misses this many ticks in a row is treated as lost before DDS liveliness says so.
+constexpr int kLostAfterMisses = 25;
+// A missed (tick, agent) still unanswered this many ticks later is written off as lost.
+constexpr std::uint64_t kLateHorizonTicks = 500;
 
 std::string make_run_id() {
   std::random_device rd;
@@ -34,6 +38,20 @@ nlohmann::json percentiles(const std::vector<double>& v) {
   return {{"p50", percentile(v, 50)}, {"p95", percentile(v, 95)}, {"p99", percentile(v, 99)},
           {"max", percentile(v, 100)}, {"samples", v.size()}};
 }
+
+dds::NodeOptions as_world(dds::NodeOptions o) {
+  o.process = "world";
+  return o;
+}
+
+AdaptiveDeadline::Params deadline_params(const SimulationParams& sim) {
+  AdaptiveDeadline::Params p;
+  if (sim.deadline_ms) {
+    // A fixed deadline is an adaptive one that cannot move.
+    p.floor_ms = p.ceiling_ms = *sim.deadline_ms;
+  }
+  return p;
+}
 }  // namespace
 
 WorldApp::WorldApp(Scenario scenario, std::string scenario_text, WorldOptions options)
@@ -42,25 +60,36 @@ WorldApp::WorldApp(Scenario scenario, std::string scenario_text, WorldOptions op
       options_(std::move(options)),
       run_id_(make_run_id()),
       agents_(static_cast<int>(scenario_.formation.ids.size()) + 1),
-      node_(options_.domain, "herd-world"),
+      node_(options_.domain, "herd-world", as_world(options_.node)),
       inbox_(agents_),
       world_(scenario_),
       metrics_(world_),
       recorder_(options_.out_dir, scenario_),
-      missed_(agents_, 0),
-      rejected_(agents_, 0),
+      deadline_(deadline_params(scenario_.def.simulation)),
+      agent_(agents_),
       in_contact_(agents_, false) {
   scenario_writer_ = &node_.writer<msg::ScenarioAnnouncementPubSubType>(dds::kScenarioTopic, dds::kDurableWriter);
   control_writer_ = &node_.writer<msg::RunControlPubSubType>(dds::kControlTopic, dds::kDurableWriter);
+  clock_writer_ = &node_.writer<msg::ClockPubSubType>(dds::kClockTopic, dds::kClockWriter);
   for (int id = 0; id < agents_; ++id) {
     observation_writers_.push_back(
-        &node_.writer<msg::ObservationPubSubType>(dds::observation_topic(id), dds::kObservationWriter));
-    node_.reader<msg::CommandPubSubType>(
-        dds::command_topic(id), dds::kCommandReader,
+        &node_.writer<msg::ObservationPubSubType>(dds::observation_topic(id), node_.per_tick(dds::kObservationWriter)));
+    auto& reader = node_.reader<msg::CommandPubSubType>(
+        dds::command_topic(id), node_.per_tick(dds::kCommandReader),
         [this](msg::Command& c, const dds::fdds::SampleInfo&) {
           if (c.run_id() == run_id_) inbox_.deliver(c);
         });
+    reader.on_liveliness = [this, id](int alive) {
+      std::lock_guard<std::mutex> lock(notices_mutex_);
+      liveliness_notes_.push_back(std::string(alive == 0 ? "lost" : "alive") + ":" + std::to_string(id));
+    };
   }
+  node_.reader<msg::FaultNoticePubSubType>(dds::kFaultNoticeTopic, dds::kNoticeReader,
+                                           [this](msg::FaultNotice& n, const dds::fdds::SampleInfo&) {
+                                             if (n.run_id() != run_id_) return;
+                                             std::lock_guard<std::mutex> lock(notices_mutex_);
+                                             fault_notices_.push_back(n);
+                                           });
   observation_.run_id(run_id_);
 }
 
@@ -71,22 +100,21 @@ void WorldApp::announce() {
   a.yaml(scenario_text_);
   a.world_sent_ns(now_ns());
   scenario_writer_->write(a);
+  last_announce_ns_ = now_ns();
 }
 
 bool WorldApp::wait_for_agents() {
   const auto deadline = Clock::now() + std::chrono::milliseconds(long(options_.startup_timeout_s * 1000));
-  auto next_announce = Clock::now();
+  std::vector<bool> hello(agents_, false);
   while (!stop_requested()) {
     // Re-announce: a late joiner sometimes misses the transient-local sample.
-    if (Clock::now() >= next_announce) {
-      announce();
-      next_announce = Clock::now() + 1s;
-    }
-    const std::vector<bool> hello = inbox_.hellos();
+    if (now_ns() - last_announce_ns_ > 1'000'000'000) announce();
+    const std::vector<bool> fresh = inbox_.take_hellos();
     std::vector<std::string> missing;
-    for (int id = 0; id < agents_; ++id)
-      if (!hello[id] || observation_writers_[id]->matched().current() == 0)
-        missing.push_back(dds::agent_name(id));
+    for (int id = 0; id < agents_; ++id) {
+      hello[id] = hello[id] || fresh[id];
+      if (!hello[id] || observation_writers_[id]->matched().current() == 0) missing.push_back(dds::agent_name(id));
+    }
     if (missing.empty()) return true;
     if (Clock::now() > deadline) {
       std::string names;
@@ -105,24 +133,46 @@ void WorldApp::publish_observations() {
   observation_.tick(world_.tick());
   observation_.t(world_.t());
   for (int id = 0; id < agents_; ++id) {
-    if (id == kSheepdogId)
+    if (id == kSheepdogId) {
       dds::fill_sheepdog_observation(world_, observation_);
-    else
+      observation_.resume_phase(static_cast<std::uint8_t>(phase_));
+      observation_.resume_waypoint(static_cast<std::uint32_t>(waypoint_));
+    } else {
       dds::fill_sheep_observation(world_.observe_sheep(id), observation_);
-    observation_.seq(++seq_);
+    }
+    observation_.seq(++agent_[id].observations_sent);
     observation_.world_sent_ns(now_ns());
     observation_writers_[id]->write(observation_);
   }
 }
 
+void WorldApp::publish_clock() {
+  msg::Clock c;
+  c.run_id(run_id_);
+  c.tick(world_.tick());
+  c.t(world_.t());
+  clock_writer_->write(c);
+}
+
+void WorldApp::account(int id, const Inbox::Arrival& arrival, const char* status) {
+  const msg::Command& c = arrival.command;
+  const double rtt = (arrival.arrived_ns - c.world_sent_ns()) / 1e3;
+  const double agent = (c.agent_sent_ns() - c.agent_recv_ns()) / 1e3;
+  deadline_.add_rtt_us(rtt);
+  if (c.tick() >= kWarmupTicks) {
+    rtt_us_.push_back(rtt);
+    agent_us_.push_back(agent);
+  }
+  recorder_.latency(c.tick(), dds::agent_name(id), rtt, agent, status);
+}
+
 void WorldApp::apply(int id, const Inbox::Arrival& arrival) {
   const msg::Command& c = arrival.command;
-  if (world_.tick() >= kWarmupTicks) {
-    rtt_us_.push_back((arrival.arrived_ns - c.world_sent_ns()) / 1e3);
-    agent_us_.push_back((c.agent_sent_ns() - c.agent_recv_ns()) / 1e3);
-  }
+  Agent& a = agent_[id];
+  a.consecutive_misses = 0;
+  if (!a.up) mark_up(id, "its commands arrive again");
   if (!world_.set_command(id, dds::from_msg(c.velocity()))) {
-    ++rejected_[id];
+    ++a.rejected;
     recorder_.event(world_.t(), "rejected a command that is not finite from " + dds::agent_name(id));
   }
   if (id == kSheepdogId) note_dog(c);
@@ -139,35 +189,117 @@ void WorldApp::note_dog(const msg::Command& c) {
   waypoint_ = c.waypoint();
 }
 
-WorldApp::TickOutcome WorldApp::collect_lockstep() {
-  inbox_.expect(world_.tick());
+void WorldApp::mark_down(int id, const std::string& why) {
+  Agent& a = agent_[id];
+  if (!a.up) return;
+  a.up = false;
+  // A lost agent's body stays where it is.
+  world_.set_command(id, Vec2::Zero());
+  recorder_.event(world_.t(), "agent lost: " + dds::agent_name(id) + " (" + why + ")");
+  spdlog::warn("t={:.2f} agent lost: {} ({})", world_.t(), dds::agent_name(id), why);
+}
+
+void WorldApp::mark_up(int id, const std::string& why) {
+  Agent& a = agent_[id];
+  if (a.up) return;
+  a.up = true;
+  a.consecutive_misses = 0;
+  recorder_.event(world_.t(), "agent back: " + dds::agent_name(id) + " (" + why + ")");
+  spdlog::info("t={:.2f} agent back: {} ({})", world_.t(), dds::agent_name(id), why);
+}
+
+void WorldApp::handle_notices() {
+  std::deque<std::string> notes;
+  std::deque<msg::FaultNotice> faults;
+  {
+    std::lock_guard<std::mutex> lock(notices_mutex_);
+    notes.swap(liveliness_notes_);
+    faults.swap(fault_notices_);
+  }
+  for (const std::string& n : notes) {
+    const auto colon = n.find(':');
+    const int id = std::stoi(n.substr(colon + 1));
+    if (n.compare(0, colon, "lost") == 0)
+      mark_down(id, "DDS liveliness lost");
+    else
+      recorder_.event(world_.t(), "liveliness: " + dds::agent_name(id) + " is alive");
+  }
+  for (const msg::FaultNotice& f : faults) {
+    recorder_.event(world_.t(), "fault injected at t=" + std::to_string(f.t()) + ": " + f.kind() + " " + f.process());
+    if (f.kind() == "crash" || f.kind() == "partition") windows_.push_back({f.kind(), f.process(), f.t(), -1.0});
+    const std::string opens = f.kind() == "restart" ? "crash" : (f.kind() == "heal" ? "partition" : "");
+    for (FaultWindow& w : windows_)
+      if (w.kind == opens && w.process == f.process() && w.to < 0) w.to = f.t();
+    if (f.kind() == "crash")
+      for (int id = 0; id < agents_; ++id)
+        if (dds::agent_name(id) == f.process()) mark_down(id, "killed by the supervisor");
+  }
+  // A restarted agent says hello again once it has the scenario and its endpoints.
+  const std::vector<bool> hello = inbox_.take_hellos();
+  for (int id = 0; id < agents_; ++id)
+    if (hello[id] && !agent_[id].up) mark_up(id, "hello after a restart");
+  if (now_ns() - last_announce_ns_ > 1'000'000'000) announce();
+}
+
+void WorldApp::collect_lockstep() {
+  std::vector<bool> waiting(agents_);
+  for (int id = 0; id < agents_; ++id) waiting[id] = agent_[id].up;
+  inbox_.expect(world_.tick(), waiting);
   publish_observations();
-  inbox_.wait_all(Clock::now() + std::chrono::microseconds(long(scenario_.def.simulation.deadline_ms * 1000)));
+  inbox_.wait_all(Clock::now() + std::chrono::microseconds(long(deadline_.deadline_ms() * 1000)));
   const auto arrivals = inbox_.take_expected();
   std::int64_t last = 0;
   bool all = true;
   for (int id = 0; id < agents_; ++id) {
     if (arrivals[id]) {
+      account(id, *arrivals[id], "ok");
       apply(id, *arrivals[id]);
       last = std::max(last, arrivals[id]->arrived_ns);
-    } else {
-      all = false;
-      // The previous command is held: WorldModel keeps the last velocity it accepted.
-      ++missed_[id];
-      recorder_.event(world_.t(), "missed: no command from " + dds::agent_name(id) + " for tick " +
-                                      std::to_string(world_.tick()) + " by the deadline");
+      continue;
     }
+    if (!agent_[id].up) continue;
+    all = false;
+    Agent& a = agent_[id];
+    ++a.missed;
+    pending_[{world_.tick(), id}] = true;
+    if (scenario_.def.simulation.miss_policy == MissPolicy::Zero) world_.set_command(id, Vec2::Zero());
+    // else: the previous command is held; WorldModel keeps the last velocity it accepted.
+    if (a.missed <= 20 || a.missed % 100 == 0)
+      recorder_.event(world_.t(), "missed: no command from " + dds::agent_name(id) + " for tick " +
+                                      std::to_string(world_.tick()) + " within " +
+                                      std::to_string(deadline_.deadline_ms()) + " ms (" + std::to_string(a.missed) +
+                                      " so far)");
+    if (++a.consecutive_misses >= kLostAfterMisses)
+      mark_down(id, std::to_string(kLostAfterMisses) + " ticks in a row without a command");
   }
   if (all && world_.tick() >= kWarmupTicks) tick_rtt_us_.push_back((last - tick_sent_ns_) / 1e3);
-  return {phase_, waypoint_};
+  for (const Inbox::Arrival& late : inbox_.take_late()) {
+    const int id = late.command.agent();
+    account(id, late, "late");
+    ++agent_[id].late;
+    pending_.erase({late.command.tick(), id});
+  }
+  settle_pending(false);
 }
 
-WorldApp::TickOutcome WorldApp::collect_realtime() {
+void WorldApp::settle_pending(bool all) {
+  for (auto it = pending_.begin(); it != pending_.end();) {
+    if (!all && it->first.first + kLateHorizonTicks > world_.tick()) break;  // ordered by tick
+    recorder_.latency(it->first.first, dds::agent_name(it->first.second), -1, -1, "lost");
+    ++lost_commands_;
+    it = pending_.erase(it);
+  }
+}
+
+void WorldApp::collect_realtime() {
   const auto arrivals = inbox_.take_newest();
   for (int id = 0; id < agents_; ++id)
-    if (arrivals[id]) apply(id, *arrivals[id]);
+    if (arrivals[id]) {
+      account(id, *arrivals[id], "ok");
+      apply(id, *arrivals[id]);
+    }
+  inbox_.take_late();  // in realtime every newest command counts; nothing is late
   publish_observations();
-  return {phase_, waypoint_};
 }
 
 void WorldApp::report_progress(bool force) {
@@ -184,8 +316,10 @@ void WorldApp::report_progress(bool force) {
 int WorldApp::run() {
   started_ns_ = now_ns();
   recorder_.event(0.0, "startup: scenario " + scenario_.def.name + ", " + std::to_string(agents_ - 1) +
-                           " sheep and the sheepdog, mode " + to_string(options_.mode) + ", domain " +
-                           std::to_string(options_.domain));
+                           " sheep and the sheepdog, mode " + to_string(options_.mode) + ", qos " +
+                           options_.node.qos + ", domain " + std::to_string(options_.domain) +
+                           (options_.node.faults ? ", fault plan in force (UDP only)" : ""));
+  announce();
   if (!wait_for_agents())
     return finish(stop_requested() ? "stopped" : "startup timeout", kExitRuntime, false);
   recorder_.event(0.0, "all agents present; tick 0");
@@ -201,15 +335,19 @@ int WorldApp::run() {
       std::this_thread::sleep_until(next_tick);
       next_tick += period;
     }
+    handle_notices();
+    if (world_.tick() % 10 == 0) publish_clock();
     if (world_.tick() >= max_ticks) {
       recorder_.row(world_, phase_, waypoint_);
       return finish("max_time reached", kExitNotReached, false);
     }
-    const TickOutcome o =
-        options_.mode == TimeMode::Lockstep ? collect_lockstep() : collect_realtime();
-    recorder_.row(world_, o.phase, o.waypoint);
-    if (o.phase == Phase::Done) return finish("goal reached", kExitGoalReached, true);
-    if (o.phase == Phase::Stalled) return finish("the sheepdog stalled", kExitNotReached, false);
+    if (options_.mode == TimeMode::Lockstep)
+      collect_lockstep();
+    else
+      collect_realtime();
+    recorder_.row(world_, phase_, waypoint_);
+    if (phase_ == Phase::Done) return finish("goal reached", kExitGoalReached, true);
+    if (phase_ == Phase::Stalled) return finish("the sheepdog stalled", kExitNotReached, false);
     const StepOutcome step = world_.step();
     for (int id = 0; id < agents_; ++id) {
       const bool hit = std::find(step.contacts.begin(), step.contacts.end(), id) != step.contacts.end();
@@ -223,9 +361,30 @@ int WorldApp::run() {
   return finish("stopped by a signal", kExitRuntime, false);
 }
 
+nlohmann::json WorldApp::link_summary() const {
+  std::uint64_t obs_sent = 0, obs_received = 0, obs_lost = 0, cmd_received = 0, cmd_lost = 0, late = 0;
+  const auto counts = inbox_.link_counts();
+  for (int id = 0; id < agents_; ++id) {
+    obs_sent += agent_[id].observations_sent;
+    obs_received += counts[id].observations.received();
+    obs_lost += counts[id].observations.lost();
+    cmd_received += counts[id].commands.received();
+    cmd_lost += counts[id].commands.lost();
+    late += agent_[id].late;
+  }
+  const std::uint64_t cmd_sent = cmd_received + cmd_lost;
+  auto ratio = [](std::uint64_t lost, std::uint64_t sent) { return sent ? double(lost) / sent : 0.0; };
+  return {{"observation", {{"sent", obs_sent}, {"received", obs_received}, {"lost", obs_lost},
+                           {"loss_ratio", ratio(obs_lost, obs_sent)}}},
+          {"command", {{"sent", cmd_sent}, {"received", cmd_received}, {"lost", cmd_lost}, {"late", late},
+                       {"loss_ratio", ratio(cmd_lost, cmd_sent)}, {"rtt_us", percentiles(rtt_us_)}}}};
+}
+
 int WorldApp::finish(const std::string& reason, int exit_code, bool reached) {
   const double wall_s = (now_ns() - started_ns_) / 1e9;
   if (world_.tick() > 0) report_progress(true);
+  handle_notices();
+  settle_pending(true);
   recorder_.event(world_.t(), "end: " + reason);
   msg::RunControl end;
   end.run_id(run_id_);
@@ -233,26 +392,39 @@ int WorldApp::finish(const std::string& reason, int exit_code, bool reached) {
   end.reason(reason);
   end.exit_code(exit_code);
   control_writer_->write(end);
+  publish_clock();
 
   const Vec2 cf = world_.c_F();
   std::uint64_t missed = 0, rejected = 0, late = 0;
   nlohmann::json per_agent = nlohmann::json::object();
-  const auto late_per_agent = inbox_.late();
+  const auto counts = inbox_.link_counts();
   for (int id = 0; id < agents_; ++id) {
-    missed += missed_[id];
-    rejected += rejected_[id];
-    late += late_per_agent[id];
+    const Agent& a = agent_[id];
+    missed += a.missed;
+    rejected += a.rejected;
+    late += a.late;
     per_agent[dds::agent_name(id)] = {{"contacts", metrics_.contacts_per_agent().at(id)},
-                                      {"commands_missed", missed_[id]},
-                                      {"commands_rejected", rejected_[id]},
-                                      {"commands_late", late_per_agent[id]}};
+                                      {"commands_missed", a.missed},
+                                      {"commands_rejected", a.rejected},
+                                      {"commands_late", a.late},
+                                      {"commands_lost", counts[id].commands.lost()},
+                                      {"observations_lost", counts[id].observations.lost()}};
   }
+  nlohmann::json windows = nlohmann::json::array();
+  for (const FaultWindow& w : windows_)
+    windows.push_back({{"kind", w.kind}, {"process", w.process}, {"from", w.from}, {"to", w.to < 0 ? world_.t() : w.to}});
+
   nlohmann::json s;
   s["scenario"] = scenario_.def.name;
   s["reached_goal"] = reached;
   s["end_reason"] = reason;
   s["exit_code"] = exit_code;
   s["mode"] = to_string(options_.mode);
+  s["qos"] = options_.node.qos;
+  s["transport"] = options_.node.faults ? "udp+faults" : (options_.node.udp_only ? "udp" : "shm+udp");
+  s["miss_policy"] = to_string(scenario_.def.simulation.miss_policy);
+  s["deadline_ms"] = deadline_.deadline_ms();
+  s["deadline"] = scenario_.def.simulation.deadline_ms ? "fixed" : "adaptive";
   s["sim_time_s"] = world_.t();
   s["wall_time_s"] = wall_s;
   s["real_time_factor"] = wall_s > 0 ? world_.t() / wall_s : 0.0;
@@ -274,10 +446,13 @@ int WorldApp::finish(const std::string& reason, int exit_code, bool reached) {
   s["commands_missed"] = missed;
   s["commands_rejected"] = rejected;
   s["commands_late"] = late;
+  s["commands_unanswered"] = lost_commands_;
   s["rtt_us"] = percentiles(rtt_us_);
   s["tick_rtt_us"] = percentiles(tick_rtt_us_);
   s["agent_us"] = percentiles(agent_us_);
   s["warmup_ticks"] = kWarmupTicks;
+  s["links"] = link_summary();
+  s["fault_windows"] = windows;
   s["agents"] = per_agent;
   recorder_.flush();
   recorder_.summary(s);

@@ -6,13 +6,18 @@
 #include "run_recorder.hpp"
 
 #include "herd/dds/node.hpp"
+#include "herd/deadline.hpp"
+#include "herd/link_stats.hpp"
 #include "herd/metrics.hpp"
 #include "herd/scenario.hpp"
 #include "herd/world_model.hpp"
 
 #include "herdPubSubTypes.h"
 
+#include <deque>
+#include <map>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -23,6 +28,7 @@ struct WorldOptions {
   int domain = 0;
   TimeMode mode = TimeMode::Lockstep;
   double startup_timeout_s = 30.0; ///< how long to wait for every agent's hello
+  dds::NodeOptions node;           ///< QoS set, transport, fault plan
 };
 
 class WorldApp {
@@ -32,18 +38,33 @@ class WorldApp {
   int run();
 
  private:
-  struct TickOutcome {
-    Phase phase = Phase::Positioning;
-    std::size_t waypoint = 1;
+  /// What the world knows of one agent beyond its body.
+  struct Agent {
+    bool up = true;                 // false: lost (crash, liveliness, unresponsive); not waited for
+    int consecutive_misses = 0;
+    std::uint64_t missed = 0, rejected = 0, late = 0;
+    std::uint64_t observations_sent = 0;
   };
+  struct FaultWindow {
+    std::string kind, process;
+    double from = 0.0, to = -1.0;   // to < 0: still open
+  };
+
   void announce();
   bool wait_for_agents();
   void publish_observations();
-  TickOutcome collect_lockstep();
-  TickOutcome collect_realtime();
+  void publish_clock();
+  void collect_lockstep();
+  void collect_realtime();
   void apply(int id, const Inbox::Arrival& arrival);
+  void account(int id, const Inbox::Arrival& arrival, const char* status);
+  void settle_pending(bool all);
   void note_dog(const msg::Command& c);
+  void handle_notices();
+  void mark_down(int id, const std::string& why);
+  void mark_up(int id, const std::string& why);
   void report_progress(bool force);
+  nlohmann::json link_summary() const;
   int finish(const std::string& reason, int exit_code, bool reached);
 
   Scenario scenario_;
@@ -55,24 +76,33 @@ class WorldApp {
   Inbox inbox_;
   dds::Writer<msg::ScenarioAnnouncement>* scenario_writer_ = nullptr;
   dds::Writer<msg::RunControl>* control_writer_ = nullptr;
+  dds::Writer<msg::Clock>* clock_writer_ = nullptr;
   std::vector<dds::Writer<msg::Observation>*> observation_writers_;
   WorldModel world_;
   RunMetrics metrics_;
   RunRecorder recorder_;
+  AdaptiveDeadline deadline_;
   msg::Observation observation_;
-  std::uint64_t seq_ = 0;
 
   Phase phase_ = Phase::Positioning;
   std::size_t waypoint_ = 1;
-  std::vector<std::uint64_t> missed_;     // per agent: no command by the deadline
-  std::vector<std::uint64_t> rejected_;   // per agent: command not finite
+  std::vector<Agent> agent_;
   std::vector<bool> in_contact_;
-  std::vector<double> rtt_us_;            // per answered (tick, agent), after warm-up
-  std::vector<double> tick_rtt_us_;       // per tick: first observation out -> last command in
-  std::vector<double> agent_us_;          // agent processing time (agent clock)
+  std::map<std::pair<std::uint64_t, int>, bool> pending_;  // (tick, agent) missed, not yet arrived
+  std::vector<double> rtt_us_;       // per answered (tick, agent), after warm-up
+  std::vector<double> tick_rtt_us_;  // per tick: first observation out -> last command in
+  std::vector<double> agent_us_;     // agent processing time (agent clock)
+  std::uint64_t lost_commands_ = 0;  // (tick, agent) pairs never answered
+  std::vector<FaultWindow> windows_;
+
+  std::mutex notices_mutex_;         // filled on DDS threads, drained by the tick loop
+  std::deque<std::string> liveliness_notes_;
+  std::deque<msg::FaultNotice> fault_notices_;
+
   std::int64_t tick_sent_ns_ = 0;
   std::int64_t started_ns_ = 0;
   std::int64_t last_progress_ns_ = 0;
+  std::int64_t last_announce_ns_ = 0;
   std::uint64_t last_progress_tick_ = 0;
 };
 

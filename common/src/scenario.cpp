@@ -1,6 +1,8 @@
 // Scenario files: strict YAML parsing that names the file and field of every mistake, then the formation/map/plan checks.
 #include "herd/scenario.hpp"
 
+#include "yaml_field.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -15,158 +17,7 @@ namespace herd {
 
 namespace {
 
-// Values read from text are compared with this slack so that 0.1-grid numbers such as 14.9 + 0.1
-// are not refused for floating-point noise, metres.
-constexpr double kTol = 1e-9;
-
-std::string fmt(double x) {
-  std::ostringstream s;
-  s << x;
-  return s.str();
-}
-
-std::string fmt(const Vec2& p) { return "(" + fmt(p.x()) + ", " + fmt(p.y()) + ")"; }
-
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diag = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diag = up;
-    }
-  }
-  return row[b.size()];
-}
-
-// A YAML node with the dotted path that leads to it, so that every check is one call and every
-// failure names the field it is about.
-class Field {
- public:
-  Field(YAML::Node node, std::string path, const std::string& file)
-      : node_(std::move(node)), path_(std::move(path)), file_(&file) {}
-
-  const std::string& path() const { return path_; }
-
-  [[noreturn]] void fail(const std::string& problem) const { throw ScenarioError(*file_, path_, problem); }
-  void check(bool ok, const std::string& problem) const {
-    if (!ok) fail(problem);
-  }
-
-  // A map holding only `known` keys, each at most once.
-  void check_keys(std::initializer_list<const char*> known) const {
-    check(node_.IsMap(), "expected a map, got " + describe());
-    std::vector<std::string> seen;
-    for (const auto& kv : node_) {
-      check(kv.first.IsScalar(), "field names must be plain words, got " + Field(kv.first, path_, *file_).describe());
-      const std::string key = kv.first.Scalar();
-      const Field f = child(key);
-      f.check(std::find(seen.begin(), seen.end(), key) == seen.end(), "duplicate field '" + key + "'");
-      seen.push_back(key);
-      if (std::none_of(known.begin(), known.end(), [&](const char* k) { return key == k; }))
-        f.fail("unknown field '" + key + "'" + suggestion(key, known));
-    }
-  }
-
-  std::optional<Field> optional(const char* key) const {
-    const YAML::Node n = node_[key];
-    if (!n.IsDefined()) return std::nullopt;
-    return Field(n, child(key).path_, *file_);
-  }
-
-  Field require(const char* key) const {
-    std::optional<Field> f = optional(key);
-    if (!f) child(key).fail("missing required field");
-    return *f;
-  }
-
-  std::vector<Field> items() const {
-    check(node_.IsSequence(), "expected a list, got " + describe());
-    std::vector<Field> out;
-    for (std::size_t i = 0; i < node_.size(); ++i)
-      out.emplace_back(node_[i], path_ + "[" + std::to_string(i) + "]", *file_);
-    return out;
-  }
-
-  // A list of exactly n elements; `shape` shows the expected form, e.g. "[x, y]".
-  std::vector<Field> items(std::size_t n, const char* shape) const {
-    std::vector<Field> out = items();
-    check(out.size() == n, std::string("expected ") + shape + ", got a list of " + std::to_string(out.size()) +
-                               " element" + (out.size() == 1 ? "" : "s"));
-    return out;
-  }
-
-  double number() const {
-    const std::string tag = node_.Tag();
-    check(node_.IsScalar() && tag != "!" && tag != "tag:yaml.org,2002:str", "expected a number, got " + describe());
-    double v = 0.0;
-    check(YAML::convert<double>::decode(node_, v), "expected a number, got " + describe());
-    check(std::isfinite(v), "expected a finite number, got " + describe());
-    return v;
-  }
-
-  double positive() const {
-    const double v = number();
-    check(v > 0.0, "must be > 0, got " + fmt(v));
-    return v;
-  }
-
-  int integer() const {
-    const double v = number();
-    check(v == std::floor(v) && std::abs(v) <= std::numeric_limits<int>::max(), "expected an integer, got " + describe());
-    return static_cast<int>(v);
-  }
-
-  std::string text() const {
-    check(node_.IsScalar(), "expected a string, got " + describe());
-    return node_.Scalar();
-  }
-
-  Vec2 vec2() const {
-    const std::vector<Field> xy = items(2, "[x, y]");
-    return Vec2(xy[0].number(), xy[1].number());
-  }
-
-  // A point of the 0.1 m grid of MODEL.md section 4.
-  Vec2 grid_vec2() const {
-    const Vec2 p = vec2();
-    check(on_grid(p.x()) && on_grid(p.y()), fmt(p) + " is not on the " + fmt(kCellSize) + " m grid");
-    return p;
-  }
-
-  std::string describe() const {
-    if (!node_.IsDefined() || node_.IsNull()) return "nothing";
-    if (node_.IsMap()) return "a map";
-    if (node_.IsSequence()) return "a list";
-    const std::string tag = node_.Tag();
-    const bool quoted = tag == "!" || tag == "tag:yaml.org,2002:str";
-    return std::string(quoted ? "the string " : "") + "'" + node_.Scalar() + "'";
-  }
-
- private:
-  Field child(const std::string& key) const { return Field(YAML::Node(), path_.empty() ? key : path_ + "." + key, *file_); }
-
-  static std::string suggestion(const std::string& key, std::initializer_list<const char*> known) {
-    std::string best, all;
-    std::size_t best_d = 3;  // suggest only within edit distance 2
-    for (const char* k : known) {
-      all += (all.empty() ? "" : ", ") + std::string(k);
-      const std::size_t d = edit_distance(key, k);
-      if (d < best_d) {
-        best_d = d;
-        best = k;
-      }
-    }
-    return best.empty() ? " (known fields: " + all + ")" : ", did you mean '" + best + "'?";
-  }
-
-  YAML::Node node_;
-  std::string path_;
-  const std::string* file_;
-};
+using namespace yaml_field;
 
 bool inside_interior(const Rect& r, const Vec2& p) {
   return p.x() > r.x + kTol && p.x() < r.x + r.l - kTol && p.y() > r.y + kTol && p.y() < r.y + r.w - kTol;
@@ -258,16 +109,24 @@ void read_control(const Field& f, ControlParams& c) {
 }
 
 void read_simulation(const Field& f, SimulationParams& s) {
-  f.check_keys({"dt", "max_time", "mode", "deadline_ms"});
-  for (auto [key, value] : {std::pair<const char*, double*>{"dt", &s.dt}, {"max_time", &s.max_time},
-                            {"deadline_ms", &s.deadline_ms}})
-    if (auto v = f.optional(key)) *value = v->positive();
+  f.check_keys({"dt", "max_time", "mode", "deadline_ms", "miss_policy"});
+  if (auto v = f.optional("dt")) s.dt = v->positive();
+  if (auto v = f.optional("max_time")) s.max_time = v->positive();
+  if (auto v = f.optional("deadline_ms")) s.deadline_ms = v->positive();
   if (auto v = f.optional("mode")) {
     const std::string mode = v->text();
     const TimeMode modes[] = {TimeMode::Lockstep, TimeMode::Realtime};
     const auto it = std::find_if(std::begin(modes), std::end(modes), [&](TimeMode m) { return mode == to_string(m); });
     v->check(it != std::end(modes), "unknown mode '" + mode + "' (expected lockstep or realtime)");
     s.mode = *it;
+  }
+  if (auto v = f.optional("miss_policy")) {
+    const std::string policy = v->text();
+    const MissPolicy policies[] = {MissPolicy::Hold, MissPolicy::Zero};
+    const auto it = std::find_if(std::begin(policies), std::end(policies),
+                                 [&](MissPolicy p) { return policy == to_string(p); });
+    v->check(it != std::end(policies), "unknown miss_policy '" + policy + "' (expected hold or zero)");
+    s.miss_policy = *it;
   }
 }
 
@@ -277,6 +136,14 @@ const char* to_string(TimeMode m) {
   switch (m) {
     case TimeMode::Lockstep: return "lockstep";
     case TimeMode::Realtime: return "realtime";
+  }
+  return "?";
+}
+
+const char* to_string(MissPolicy p) {
+  switch (p) {
+    case MissPolicy::Hold: return "hold";
+    case MissPolicy::Zero: return "zero";
   }
   return "?";
 }
@@ -299,20 +166,11 @@ ScenarioError::ScenarioError(std::string file, std::string field, std::string pr
       problem_(std::move(problem)) {}
 
 ScenarioDef parse_scenario(const std::string& yaml_text, const std::string& source) {
-  std::vector<YAML::Node> docs;
-  try {
-    docs = YAML::LoadAll(yaml_text);
-  } catch (const YAML::Exception& e) {
-    const std::string where = e.mark.is_null() ? std::string()
-                                               : "line " + std::to_string(e.mark.line + 1) + ", column " +
-                                                     std::to_string(e.mark.column + 1) + ": ";
-    throw ScenarioError(source, "(yaml)", where + e.msg);
-  }
-  if (docs.size() > 1) throw ScenarioError(source, "(yaml)", "expected one YAML document, got " + std::to_string(docs.size()));
-  const YAML::Node top = docs.empty() ? YAML::Node() : docs.front();
+  const YAML::Node top = load_document(yaml_text, source);
   const Field root(top, "", source);
   if (!top.IsMap()) throw ScenarioError(source, "(top level)", "expected a map, got " + root.describe());
-  root.check_keys({"name", "arena", "obstacles", "formation", "sheepdog", "goal", "control", "map", "simulation"});
+  root.check_keys({"name", "arena", "obstacles", "formation", "sheepdog", "goal", "control", "map", "simulation",
+                  "faults"});
 
   ScenarioDef def;
   def.source = source;
@@ -336,6 +194,8 @@ ScenarioDef parse_scenario(const std::string& yaml_text, const std::string& sour
     if (auto v = m->optional("margin")) def.margin = v->positive();
   }
   if (auto s = root.optional("simulation")) read_simulation(*s, def.simulation);
+  // After the formation: the sheep decide which process names the plan may use.
+  if (auto f = root.optional("faults")) def.faults = read_faults(*f, process_names(static_cast<int>(def.sheep.size())));
   return def;
 }
 

@@ -12,3 +12,22 @@ target_compile_definitions(herd_integration_tests PRIVATE
   HERD_PROFILES_FILE="${CMAKE_BINARY_DIR}/share/herd/herd_profiles.xml")
 add_dependencies(herd_integration_tests herd herd-world herd-sheep herd-sheepdog)
 gtest_discover_tests(herd_integration_tests DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300 LABELS integration)
+
+# herd sweep end to end (4 runs of open_field, then a bad spec and a stopped sweep).
+add_test(NAME sweep_smoke
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:herd> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_BINARY_DIR}/test-runs/sweep)
+set_tests_properties(sweep_smoke PROPERTIES LABELS integration TIMEOUT 900 RUN_SERIAL TRUE)
+
+# One network namespace per process (scripts/netns-cluster.sh): multicast discovery, a discovery
+# server, then 20 % loss. Needs root and `ip netns`; skipped (77) otherwise.
+add_test(NAME netns_cluster
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(netns_cluster PROPERTIES
+  LABELS integration RUN_SERIAL TRUE TIMEOUT 600 SKIP_RETURN_CODE 77)
+
+# The generated compose files: one service per process, valid for docker-compose (or, without it,
+# for python3-yaml). No container is started.
+add_test(NAME compose_file
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compose_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(compose_file PROPERTIES LABELS integration TIMEOUT 120 SKIP_RETURN_CODE 77)

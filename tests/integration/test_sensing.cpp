@@ -53,7 +53,7 @@ TEST(Sensing, FollowerNeverSeesTheSheepdogAndAColeaderOnlyInside2RF) {
   dds::Node tap(domain, "sensing-tap");
   for (int id : {1, 4}) {
     tap.reader<msg::ObservationPubSubType>(
-        dds::observation_topic(id), dds::kObservationReader,
+        dds::observation_topic(id), tap.per_tick(dds::kObservationReader),
         [&, id](msg::Observation& o, const dds::fdds::SampleInfo&) {
           Seen s{o.tick(), o.sees_sheepdog(), {}};
           for (const auto& n : o.neighbours()) s.neighbours.insert(n.id());

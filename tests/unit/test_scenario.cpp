@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -33,7 +34,7 @@ sheepdog: {position: [0.5, 0.5], speed: 1.1}
 goal: [13.0, 13.0]
 control: {eta: 0.8, eta_bar: 1.6, eps_d: 0.02, eps_f: 0.06, tol_position: 0.15, tol_waypoint: 0.25}
 map: {margin: 0.9}
-simulation: {dt: 0.02, max_time: 200, mode: realtime, deadline_ms: 500}
+simulation: {dt: 0.02, max_time: 200, mode: realtime, deadline_ms: 500, miss_policy: zero}
 )";
 
 // kBase with its one occurrence of `from` replaced by `to`; a typo in a test must not go unnoticed.
@@ -144,7 +145,9 @@ TEST(Scenario, ParsesEveryField) {
   EXPECT_DOUBLE_EQ(d.simulation.dt, 0.02);
   EXPECT_DOUBLE_EQ(d.simulation.max_time, 200.0);
   EXPECT_EQ(d.simulation.mode, TimeMode::Realtime);
-  EXPECT_DOUBLE_EQ(d.simulation.deadline_ms, 500.0);
+  EXPECT_EQ(d.simulation.deadline_ms, std::optional<double>(500.0));
+  EXPECT_EQ(d.simulation.miss_policy, MissPolicy::Zero);
+  EXPECT_TRUE(d.faults.empty());
 }
 
 TEST(Scenario, OptionalSectionsDefault) {
@@ -166,7 +169,9 @@ goal: [8.0, 8.0]
   EXPECT_DOUBLE_EQ(d.simulation.dt, 0.01);
   EXPECT_DOUBLE_EQ(d.simulation.max_time, 300.0);
   EXPECT_EQ(d.simulation.mode, TimeMode::Lockstep);
-  EXPECT_DOUBLE_EQ(d.simulation.deadline_ms, 1000.0);
+  EXPECT_FALSE(d.simulation.deadline_ms.has_value());  // adaptive
+  EXPECT_EQ(d.simulation.miss_policy, MissPolicy::Hold);
+  EXPECT_TRUE(d.faults.empty());
   const Scenario s = build_scenario(d);
   EXPECT_DOUBLE_EQ(s.eps, std::ceil(s.formation.R_F * 10.0) / 10.0);
 }
@@ -181,6 +186,40 @@ TEST(Scenario, MaxSpeedOfFallsBackToFormationMaxSpeed) {
 TEST(Scenario, TimeModeNames) {
   EXPECT_STREQ(to_string(TimeMode::Lockstep), "lockstep");
   EXPECT_STREQ(to_string(TimeMode::Realtime), "realtime");
+}
+
+TEST(Scenario, MissPolicyNames) {
+  EXPECT_STREQ(to_string(MissPolicy::Hold), "hold");
+  EXPECT_STREQ(to_string(MissPolicy::Zero), "zero");
+  EXPECT_EQ(parse_scenario(with("miss_policy: zero", "miss_policy: hold"), "hold.yaml").simulation.miss_policy,
+            MissPolicy::Hold);
+}
+
+TEST(Scenario, ParsesFaultsSection) {
+  const ScenarioDef d = parse_scenario(kBase + R"(faults:
+  seed: 3
+  links:
+    - {from: any, to: world, loss: 0.1}
+    - {from: world, to: sheep-4, loss: {model: gilbert_elliott, p: 0.05, r: 0.5}, delay_ms: 10, jitter_ms: 2}
+  crashes:
+    - {process: sheep-4, at: 1.5, restart_after: 2}
+  partitions:
+    - {processes: [sheepdog, sheep-1], from: 3, to: 4}
+)",
+                                       "faults.yaml");
+  EXPECT_EQ(d.faults.seed, 3u);
+  ASSERT_EQ(d.faults.links.size(), 2u);
+  EXPECT_EQ(d.faults.links[1].to, "sheep-4");
+  EXPECT_EQ(d.faults.links[1].loss.model, LossSpec::Model::GilbertElliott);
+  EXPECT_DOUBLE_EQ(d.faults.links[1].jitter_ms, 2.0);
+  ASSERT_EQ(d.faults.crashes.size(), 1u);
+  EXPECT_EQ(d.faults.crashes[0].process, "sheep-4");
+  EXPECT_EQ(d.faults.crashes[0].restart_after, std::optional<double>(2.0));
+  ASSERT_EQ(d.faults.partitions.size(), 1u);
+  EXPECT_TRUE(d.faults.partitioned("sheep-1", 3.5));
+  // The rest of the scenario is unaffected, and it still builds.
+  EXPECT_EQ(d.name, "test");
+  EXPECT_NO_THROW(build_scenario(d));
 }
 
 TEST(Scenario, ErrorMessageIsFileFieldProblem) {
@@ -325,6 +364,32 @@ TEST(ScenarioError, DtNotPositive) { EXPECT_TRUE(parse_fails(with("dt: 0.02", "d
 TEST(ScenarioError, MaxTimeNotPositive) { EXPECT_TRUE(parse_fails(with("max_time: 200", "max_time: -5"), "simulation.max_time", "> 0")); }
 
 TEST(ScenarioError, DeadlineNotPositive) { EXPECT_TRUE(parse_fails(with("deadline_ms: 500", "deadline_ms: 0"), "simulation.deadline_ms", "> 0")); }
+
+TEST(ScenarioError, DeadlineNotANumber) { EXPECT_TRUE(parse_fails(with("deadline_ms: 500", "deadline_ms: auto"), "simulation.deadline_ms", "expected a number")); }
+
+TEST(ScenarioError, UnknownMissPolicy) {
+  EXPECT_TRUE(parse_fails(with("miss_policy: zero", "miss_policy: drop"), "simulation.miss_policy", "unknown miss_policy 'drop' (expected hold or zero)"));
+  EXPECT_TRUE(parse_fails(with("miss_policy: zero", "miss_policy: [hold]"), "simulation.miss_policy", "expected a string"));
+  EXPECT_TRUE(parse_fails(with("miss_policy: zero", "mis_policy: zero"), "simulation.mis_policy", "did you mean 'miss_policy'?"));
+}
+
+// The fault plan may name only the processes this scenario has: world, sheepdog, sheep-1..4.
+TEST(ScenarioError, FaultsNameUnknownSheep) {
+  EXPECT_TRUE(parse_fails(kBase + "faults:\n  crashes:\n    - {process: sheep-9, at: 1.0}\n", "faults.crashes[0].process",
+                          "unknown process 'sheep-9'"));
+  EXPECT_TRUE(parse_fails(kBase + "faults:\n  crashes:\n    - {process: sheep-9, at: 1.0}\n", "faults.crashes[0].process",
+                          "sheep-4)"));
+  EXPECT_TRUE(parse_fails(kBase + "faults:\n  links:\n    - {from: sheep-5, to: any}\n", "faults.links[0].from",
+                          "unknown process 'sheep-5'"));
+}
+
+TEST(ScenarioError, FaultsErrorsNameTheirField) {
+  EXPECT_TRUE(parse_fails(kBase + "faults:\n  links:\n    - {to: world, loss: 1.5}\n", "faults.links[0].loss", "[0, 1]"));
+  EXPECT_TRUE(parse_fails(kBase + "faults:\n  crashes:\n    - {process: world, at: 1.0}\n", "faults.crashes[0].process", "cannot be crashed"));
+  EXPECT_TRUE(parse_fails(kBase + "faults:\n  partitions:\n    - {processes: [sheep-1], from: 2, to: 1}\n", "faults.partitions[0].to", "> from"));
+  EXPECT_TRUE(parse_fails(kBase + "fautls: {}\n", "fautls", "did you mean 'faults'?"));
+  EXPECT_TRUE(parse_fails(kBase + "faults: {seeds: 1}\n", "faults.seeds", "did you mean 'seed'?"));
+}
 
 TEST(ScenarioError, UnknownMode) { EXPECT_TRUE(parse_fails(with("mode: realtime", "mode: fast"), "simulation.mode", "unknown mode 'fast'")); }
 

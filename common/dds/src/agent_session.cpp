@@ -13,8 +13,17 @@ namespace herd::dds {
 
 using namespace std::chrono_literals;
 
-AgentSession::AgentSession(int domain, int agent_id)
-    : agent_id_(agent_id), name_(agent_name(agent_id)), node_(domain, "herd-" + name_) {
+namespace {
+NodeOptions named(NodeOptions options, const std::string& process) {
+  options.process = process;
+  return options;
+}
+}  // namespace
+
+AgentSession::AgentSession(int domain, int agent_id, NodeOptions options)
+    : agent_id_(agent_id),
+      name_(agent_name(agent_id)),
+      node_(domain, "herd-" + name_, named(std::move(options), agent_name(agent_id))) {
   node_.reader<msg::ScenarioAnnouncementPubSubType>(
       kScenarioTopic, kDurableReader, [this](msg::ScenarioAnnouncement& a, const fdds::SampleInfo&) {
         std::lock_guard<std::mutex> lock(mutex_);
@@ -58,9 +67,9 @@ void AgentSession::start(Answer answer) {
   answer_ = std::move(answer);
   command_.run_id(run_id_);
   command_.agent(agent_id_);
-  command_writer_ = &node_.writer<msg::CommandPubSubType>(command_topic(agent_id_), kCommandWriter);
+  command_writer_ = &node_.writer<msg::CommandPubSubType>(command_topic(agent_id_), node_.per_tick(kCommandWriter));
   observation_reader_ = &node_.reader<msg::ObservationPubSubType>(
-      observation_topic(agent_id_), kObservationReader,
+      observation_topic(agent_id_), node_.per_tick(kObservationReader),
       [this](msg::Observation& o, const fdds::SampleInfo&) { on_observation(o); });
 }
 
@@ -70,6 +79,11 @@ void AgentSession::on_observation(const msg::Observation& obs) {
   observed_ = true;
   command_.tick(obs.tick());
   command_.seq(++seq_);
+  command_.observations_received(++observations_received_);
+  if (last_observation_seq_ != 0 && obs.seq() > last_observation_seq_ + 1)
+    observations_lost_ += obs.seq() - last_observation_seq_ - 1;
+  last_observation_seq_ = obs.seq();
+  command_.observations_lost(observations_lost_);
   command_.world_sent_ns(obs.world_sent_ns());
   command_.agent_recv_ns(received);
   answer_(obs, command_);
@@ -85,10 +99,18 @@ int AgentSession::serve() {
                          observation_reader_->matched().current() > 0;
     if (matched) world_seen = true;
     if (world_seen && !matched && !ended_) {
-      std::this_thread::sleep_for(500ms);  // the end announcement may still be on its way
-      if (ended_) break;
-      spdlog::error("the world vanished without announcing the end");
-      return kExitRuntime;
+      // The end announcement may still be on its way, or a partition may be cutting us off:
+      // give the world a few seconds to come back before giving up on it.
+      const auto give_up = std::chrono::steady_clock::now() + 5s;
+      while (!ended_ && !stop_requested() && std::chrono::steady_clock::now() < give_up &&
+             !(command_writer_->matched().current() > 0 && observation_reader_->matched().current() > 0))
+        std::this_thread::sleep_for(20ms);
+      if (ended_ || stop_requested()) break;
+      if (std::chrono::steady_clock::now() >= give_up) {
+        spdlog::error("the world vanished without announcing the end");
+        return kExitRuntime;
+      }
+      continue;
     }
     if (!observed_ && matched && std::chrono::steady_clock::now() - last_hello > 100ms) {
       msg::Command hello;

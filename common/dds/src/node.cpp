@@ -3,7 +3,10 @@
 
 #include "herd/dds/topics.hpp"
 
+#include "herd/dds/fault_transport.hpp"
+
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 
 #include <spdlog/spdlog.h>
 
@@ -56,20 +59,77 @@ void load_profiles_once() {
   });
   if (!error.empty()) throw DdsError(error);
 }
+// Keeps the fault transport's table of who is who on the wire.
+class DiscoveryListener : public fdds::DomainParticipantListener {
+ public:
+  explicit DiscoveryListener(std::shared_ptr<PeerRegistry> peers) : peers_(std::move(peers)) {}
+  void on_participant_discovery(fdds::DomainParticipant*,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
+    GuidPrefix prefix;
+    std::copy(std::begin(info.info.m_guid.guidPrefix.value), std::end(info.info.m_guid.guidPrefix.value),
+              prefix.begin());
+    if (info.status == Status::DISCOVERED_PARTICIPANT || info.status == Status::CHANGED_QOS_PARTICIPANT)
+      peers_->add(prefix, Node::process_of(info.info.m_participantName.to_string()));
+    else
+      peers_->remove(prefix);
+  }
+
+ private:
+  std::shared_ptr<PeerRegistry> peers_;
+};
+
+/// Wraps every UDPv4 transport of the participant in the fault transport, and drops the builtin
+/// (shared-memory) transports.
+void install_fault_transport(fdds::DomainParticipantQos& qos, const NodeOptions& options,
+                             std::shared_ptr<PeerRegistry> peers) {
+  namespace fr = eprosima::fastdds::rtps;
+  auto& transports = qos.transport().user_transports;
+  std::vector<std::shared_ptr<fr::TransportDescriptorInterface>> wrapped;
+  for (const auto& t : transports)
+    if (std::dynamic_pointer_cast<fr::UDPv4TransportDescriptor>(t)) wrapped.push_back(t);
+  if (wrapped.empty()) wrapped.push_back(std::make_shared<fr::UDPv4TransportDescriptor>());
+  transports.clear();
+  for (auto& low : wrapped)
+    transports.push_back(std::make_shared<FaultTransportDescriptor>(low, *options.faults, options.process, peers,
+                                                                    std::make_shared<FaultCounters>()));
+  qos.transport().use_builtin_transports = false;
+}
+
 }  // namespace
 
-Node::Node(int domain, const std::string& name) {
+std::string Node::process_of(const std::string& participant_name) {
+  const std::string prefix = "herd-";
+  return participant_name.rfind(prefix, 0) == 0 ? participant_name.substr(prefix.size()) : participant_name;
+}
+
+Node::Node(int domain, const std::string& name, const NodeOptions& options) : options_(options) {
   load_profiles_once();
   auto* factory = fdds::DomainParticipantFactory::get_instance();
+  const bool udp = options_.udp_only || options_.faults.has_value();
+  const std::string& profile = udp ? kParticipantProfileUdp : kParticipantProfile;
   fdds::DomainParticipantQos qos;
-  if (factory->get_participant_qos_from_profile(kParticipantProfile, qos) != ReturnCode_t::RETCODE_OK)
-    throw DdsError("profile '" + kParticipantProfile + "' is missing from " + profiles_file());
+  if (factory->get_participant_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
+    throw DdsError("profile '" + profile + "' is missing from " + profiles_file());
   qos.name(name);
-  participant_ = factory->create_participant(domain, qos);
+  if (options_.faults) {
+    auto peers = std::make_shared<PeerRegistry>();
+    install_fault_transport(qos, options_, peers);
+    discovery_ = std::make_unique<DiscoveryListener>(peers);
+  }
+  participant_ = factory->create_participant(domain, qos, discovery_.get(), fdds::StatusMask::none());
   if (!participant_) throw DdsError("cannot create a DDS participant on domain " + std::to_string(domain));
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (!publisher_ || !subscriber_) throw DdsError("cannot create a DDS publisher/subscriber");
+  fdds::DataWriterQos probe;
+  if (publisher_->get_datawriter_qos_from_profile(per_tick(kObservationWriter), probe) != ReturnCode_t::RETCODE_OK) {
+    participant_->delete_contained_entities();
+    factory->delete_participant(participant_);
+    participant_ = nullptr;
+    throw DdsError("QoS set '" + options_.qos + "' is not in " + profiles_file() + " (no profile '" +
+                   per_tick(kObservationWriter) + "')");
+  }
 }
 
 Node::~Node() {

@@ -1,6 +1,9 @@
 // Process plumbing every herd binary shares: exit codes, logging, domain id, signals, clocks.
 #include "herd/dds/process.hpp"
 
+#include "herd/dds/node.hpp"
+#include "herd/scenario.hpp"
+
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -8,6 +11,8 @@
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 namespace herd {
@@ -18,6 +23,33 @@ void add_common_options(CLI::App& app, CommonOptions& options) {
   app.add_option("--log-level", options.log_level,
                  "trace, debug, info, warn, error, critical or off")
       ->capture_default_str();
+  app.add_option("--qos", options.qos,
+                 "QoS set of the per-tick topics in the profiles file: reliable or best_effort "
+                 "(default: $HERD_QOS, else reliable)");
+  app.add_flag("--udp", options.udp, "UDP only, no shared memory (also: HERD_TRANSPORT=udp)");
+  app.add_option("--faults", options.faults,
+                 "fault plan file: message faults act in this process's transport (also: HERD_FAULTS)");
+}
+
+dds::NodeOptions resolve_node_options(const CommonOptions& options, const std::string& process) {
+  dds::NodeOptions n;
+  const char* qos = std::getenv("HERD_QOS");
+  n.qos = !options.qos.empty() ? options.qos : (qos && *qos ? qos : "reliable");
+  const char* transport = std::getenv("HERD_TRANSPORT");
+  n.udp_only = options.udp || (transport && std::string(transport) == "udp");
+  const char* env_faults = std::getenv("HERD_FAULTS");
+  const std::string file = !options.faults.empty() ? options.faults : (env_faults ? env_faults : "");
+  if (!file.empty()) {
+    std::ifstream in(file);
+    if (!in) throw ScenarioError(file, "(file)", "cannot read the fault plan");
+    std::ostringstream text;
+    text << in.rdbuf();
+    // The process names are checked against the scenario by whoever wrote the plan (herd run,
+    // herd-world); an agent accepts any sheep number here.
+    n.faults = parse_fault_file(text.str(), file, process_names(999));
+  }
+  n.process = process;
+  return n;
 }
 
 int resolve_domain(const CommonOptions& options) {

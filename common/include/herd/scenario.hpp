@@ -1,6 +1,7 @@
 // Scenario files (YAML): strict parsing into a ScenarioDef, then validation into a ready Scenario.
 #pragma once
 
+#include "herd/fault_plan.hpp"
 #include "herd/formation.hpp"
 #include "herd/grid_map.hpp"
 #include "herd/laws.hpp"
@@ -18,6 +19,11 @@ enum class TimeMode { Lockstep, Realtime };
 
 const char* to_string(TimeMode m);
 
+/// Lockstep: what a missing command turns into.
+enum class MissPolicy { Hold, Zero };  ///< hold the previous command (default), or stop the agent
+
+const char* to_string(MissPolicy p);
+
 struct SheepDef {
   int id = 0;
   Vec2 position{0.0, 0.0};        ///< initial position, metres
@@ -28,7 +34,10 @@ struct SimulationParams {
   double dt = 0.01;                    ///< integration step, seconds
   double max_time = 300.0;             ///< simulated seconds before the run counts as failed
   TimeMode mode = TimeMode::Lockstep;  ///< how the world paces its ticks
-  double deadline_ms = 1000.0;         ///< lockstep: how long the world waits for a command
+  /// Lockstep: how long the world waits for a command, ms. nullopt: adaptive, a bounded multiple
+  /// of the measured round trip (see herd::AdaptiveDeadline).
+  std::optional<double> deadline_ms;
+  MissPolicy miss_policy = MissPolicy::Hold;
 };
 
 /// Everything a scenario file says, after parsing and before the formation/map/plan checks.
@@ -46,6 +55,7 @@ struct ScenarioDef {
   ControlParams control;
   std::optional<double> margin;    ///< map.margin (eps); default R_F rounded up to 0.1 m
   SimulationParams simulation;
+  FaultPlan faults;                ///< the `faults:` section (empty when absent)
 
   double max_speed_of(int sheep_id) const;
 };

@@ -22,7 +22,7 @@ class AgentSession {
   /// Fills `command.velocity` (and, for the sheepdog, phase and waypoint) from `observation`.
   using Answer = std::function<void(const msg::Observation& observation, msg::Command& command)>;
 
-  AgentSession(int domain, int agent_id);
+  AgentSession(int domain, int agent_id, NodeOptions options = {});
 
   /// Blocks until the world's scenario announcement arrives and builds it. Throws ScenarioError
   /// when it does not validate, DdsError on timeout or stop signal.
@@ -56,6 +56,9 @@ class AgentSession {
   std::atomic<bool> observed_{false};
   std::atomic<bool> ended_{false};
   std::uint64_t seq_ = 0;
+  std::uint64_t observations_received_ = 0;
+  std::uint64_t observations_lost_ = 0;
+  std::uint64_t last_observation_seq_ = 0;
 };
 
 }  // namespace herd::dds

@@ -1,7 +1,10 @@
 // One DDS participant built from the project's XML profiles, with typed writers and readers.
 #pragma once
 
+#include "herd/fault_plan.hpp"
+
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -18,6 +21,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -81,6 +85,12 @@ class Reader : public fdds::DataReaderListener {
                                const fdds::SubscriptionMatchedStatus& s) override {
     matched_.update(s.current_count);
   }
+  void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& s) override {
+    if (on_liveliness) on_liveliness(s.alive_count);
+  }
+
+  /// Runs on a DDS thread when the number of live writers changes (set it right after creation).
+  std::function<void(int alive_writers)> on_liveliness;
 
  private:
   using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
@@ -91,12 +101,25 @@ class Reader : public fdds::DataReaderListener {
   MatchCounter matched_;
 };
 
+/// How a process's participant is built.
+struct NodeOptions {
+  std::string qos = "reliable";  ///< QoS set of the per-tick topics ("reliable", "best_effort")
+  bool udp_only = false;         ///< participant profile kParticipantProfileUdp (no shared memory)
+  /// A fault plan puts the fault transport (fault_transport.hpp) around UDP, which it forces:
+  /// shared-memory traffic would bypass every rule.
+  std::optional<FaultPlan> faults;
+  std::string process;           ///< this process's name in the plan ("world", "sheep-3")
+};
+
 /// A participant on one domain. Owns every writer and reader it makes; they live as long as it.
 class Node {
  public:
-  /// Loads the profiles file and creates the participant from profile kParticipantProfile.
-  /// Throws DdsError.
-  Node(int domain, const std::string& name);
+  /// Loads the profiles file and creates the participant from its participant profile.
+  /// Throws DdsError (also for a QoS set the profiles file does not define).
+  Node(int domain, const std::string& name, const NodeOptions& options = {});
+
+  /// The profile name of a per-tick kind in this node's QoS set, e.g. "best_effort.command_writer".
+  std::string per_tick(const std::string& kind) const { return options_.qos + "." + kind; }
   ~Node();
   Node(const Node&) = delete;
   Node& operator=(const Node&) = delete;
@@ -124,6 +147,10 @@ class Node {
   }
 
   fdds::DomainParticipant* participant() { return participant_; }
+  const NodeOptions& options() const { return options_; }
+
+  /// "herd-sheep-3" -> "sheep-3": the process name a participant name stands for.
+  static std::string process_of(const std::string& participant_name);
 
  private:
   template <class PubSubType>
@@ -137,6 +164,8 @@ class Node {
   fdds::DataReader* make_reader(fdds::Topic* t, const std::string& profile,
                                 fdds::DataReaderListener* l);
 
+  NodeOptions options_;
+  std::unique_ptr<fdds::DomainParticipantListener> discovery_;
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;

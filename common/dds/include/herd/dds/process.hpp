@@ -17,16 +17,27 @@ enum ExitCode : int {
   kExitRuntime = 3,      ///< a process died, DDS failed, a startup timeout
 };
 
-/// Options every DDS process takes: --domain, --log-level.
+/// Options every DDS process takes: --domain, --log-level, --qos, --udp.
 struct CommonOptions {
   std::optional<int> domain;
   std::string log_level = "info";
+  std::string qos;   ///< empty: $HERD_QOS, else "reliable"
+  bool udp = false;  ///< also on when $HERD_TRANSPORT is "udp"
+  std::string faults;  ///< fault plan file (empty: $HERD_FAULTS, else none)
 };
 
 void add_common_options(CLI::App& app, CommonOptions& options);
 
 /// --domain, else $HERD_DOMAIN, else 0. Throws std::invalid_argument when out of [0, 199].
 int resolve_domain(const CommonOptions& options);
+
+namespace dds {
+struct NodeOptions;
+}
+
+/// The participant the options (and environment) ask for: QoS set, UDP only, fault plan.
+/// Throws ScenarioError for a bad fault plan file.
+dds::NodeOptions resolve_node_options(const CommonOptions& options, const std::string& process);
 
 /// spdlog's default logger named after the process, at the given level ("trace".."off").
 /// Throws std::invalid_argument for an unknown level.

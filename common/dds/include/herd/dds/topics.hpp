@@ -8,6 +8,8 @@ namespace herd::dds {
 inline const std::string kScenarioTopic = "herd/scenario";
 inline const std::string kControlTopic = "herd/control";
 inline const std::string kSheepdogStatusTopic = "herd/status/sheepdog";
+inline const std::string kClockTopic = "herd/clock";
+inline const std::string kFaultNoticeTopic = "herd/faults";
 
 /// "sheep-3", or "sheepdog" for id 0.
 inline std::string agent_name(int id) { return id == 0 ? "sheepdog" : "sheep-" + std::to_string(id); }
@@ -17,13 +19,20 @@ inline std::string command_topic(int id) { return "herd/cmd/" + agent_name(id); 
 /// Command.tick of a hello: the agent is matched and ready for tick 0.
 constexpr unsigned long long kHelloTick = ~0ULL;
 
-// Profile names in config/herd_profiles.xml.
-inline const std::string kParticipantProfile = "herd_participant";
+// Profile names in config/herd_profiles.xml. The per-tick kinds (observation, command) exist once
+// per QoS set: "<qos>.observation_writer", e.g. "reliable.observation_writer"; see Node::per_tick.
+inline const std::string kParticipantProfile = "herd_participant";          // shared memory + UDP
+inline const std::string kParticipantProfileUdp = "herd_participant_udp";   // UDP only
 inline const std::string kDurableWriter = "durable_writer";
 inline const std::string kDurableReader = "durable_reader";
 inline const std::string kObservationWriter = "observation_writer";
 inline const std::string kObservationReader = "observation_reader";
 inline const std::string kCommandWriter = "command_writer";
 inline const std::string kCommandReader = "command_reader";
+inline const std::string kDefaultQos = "reliable";
+inline const std::string kClockWriter = "clock_writer";   // best effort, newest only
+inline const std::string kClockReader = "clock_reader";
+inline const std::string kNoticeWriter = "notice_writer";  // reliable, every notice kept
+inline const std::string kNoticeReader = "notice_reader";
 
 }  // namespace herd::dds

@@ -1,0 +1,55 @@
+// The supervisor's side of a fault plan: on the world's simulated clock it kills and restarts
+// processes and cuts them off (partitions), and tells the world what it did.
+#pragma once
+
+#include "supervisor.hpp"
+
+#include "herd/dds/node.hpp"
+#include "herd/fault_plan.hpp"
+
+#include "herdPubSubTypes.h"
+
+#include <atomic>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace herd::cli {
+
+class FaultScheduler {
+ public:
+  /// `templates` are the children as first started, by name, to start them again after a crash.
+  FaultScheduler(const FaultPlan& plan, int domain, std::map<std::string, Child> templates);
+
+  /// Acts on every fault whose time has come; returns true while some fault is still ahead.
+  bool poll(Supervisor& sup);
+
+  /// Whether the supervisor itself ended `name` (a planned crash), so its death is no failure.
+  bool planned_death(const std::string& name) const { return killed_.count(name) > 0; }
+
+  double clock() const { return t_.load(); }
+
+ private:
+  struct Action {
+    double at;
+    std::string process;
+    std::string kind;  // crash, restart, partition, heal
+  };
+  void notify(const Action& a);
+
+  std::vector<Action> actions_;  // in time order
+  std::size_t next_ = 0;
+  std::map<std::string, Child> templates_;
+  std::map<std::string, int> restarts_;
+  std::set<std::string> killed_;
+  dds::Node node_;
+  dds::Writer<msg::FaultNotice>* notices_ = nullptr;
+  std::atomic<double> t_{-1.0};
+  std::mutex run_id_mutex_;
+  std::string run_id_;
+};
+
+}  // namespace herd::cli

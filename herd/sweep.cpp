@@ -1,0 +1,742 @@
+// `herd sweep SPEC.yaml --out DIR`: one `herd run` per cell of scenario x loss x QoS x seed.
+#include "sweep.hpp"
+
+#include "supervisor.hpp"
+
+#include "herd/dds/process.hpp"
+#include "herd/scenario.hpp"
+
+#include <sys/ioctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <map>
+#include <sstream>
+#include <thread>
+
+namespace herd::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+fs::path exe_dir() { return fs::read_symlink("/proc/self/exe").parent_path(); }
+
+// ------------------------------------------------------------------------------------------------
+// The spec file, read as strictly as the scenario loader reads a scenario.
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string fmt_number(double x) {
+  std::ostringstream s;
+  s << std::setprecision(10) << x;
+  return s.str();
+}
+
+class Field {
+ public:
+  Field(YAML::Node node, std::string path, const std::string& file)
+      : node_(std::move(node)), path_(std::move(path)), file_(&file) {}
+
+  const std::string& path() const { return path_; }
+  bool is_sequence() const { return node_.IsSequence(); }
+
+  [[noreturn]] void fail(const std::string& problem) const { throw ScenarioError(*file_, path_, problem); }
+  void check(bool ok, const std::string& problem) const {
+    if (!ok) fail(problem);
+  }
+
+  void check_keys(const std::vector<std::string>& known) const {
+    check(node_.IsMap(), "expected a map, got " + describe());
+    std::vector<std::string> seen;
+    for (const auto& kv : node_) {
+      check(kv.first.IsScalar(), "field names must be plain words");
+      const std::string key = kv.first.Scalar();
+      const Field f = child(key);
+      f.check(std::find(seen.begin(), seen.end(), key) == seen.end(), "duplicate field '" + key + "'");
+      seen.push_back(key);
+      if (std::find(known.begin(), known.end(), key) != known.end()) continue;
+      std::string best;
+      std::size_t best_d = 3;
+      for (const std::string& k : known) {
+        const std::size_t d = edit_distance(key, k);
+        if (d < best_d) best_d = d, best = k;
+      }
+      std::string all;
+      for (const std::string& k : known) all += (all.empty() ? "" : ", ") + k;
+      f.fail("unknown field '" + key + "'" +
+             (best.empty() ? " (known fields: " + all + ")" : ", did you mean '" + best + "'?"));
+    }
+  }
+
+  std::optional<Field> optional(const char* key) const {
+    const YAML::Node n = node_[key];
+    if (!n.IsDefined() || n.IsNull()) return std::nullopt;
+    return Field(n, child(key).path_, *file_);
+  }
+
+  Field require(const char* key) const {
+    std::optional<Field> f = optional(key);
+    if (!f) child(key).fail("missing required field");
+    return *f;
+  }
+
+  /// A non-empty list; a single scalar counts as a list of one.
+  std::vector<Field> items() const {
+    if (node_.IsScalar()) return {*this};
+    check(node_.IsSequence(), "expected a list, got " + describe());
+    check(node_.size() > 0, "expected at least one value, got an empty list");
+    std::vector<Field> out;
+    for (std::size_t i = 0; i < node_.size(); ++i)
+      out.emplace_back(node_[i], path_ + "[" + std::to_string(i) + "]", *file_);
+    return out;
+  }
+
+  double number() const {
+    check(unquoted_scalar(), "expected a number, got " + describe());
+    double v = 0.0;
+    check(YAML::convert<double>::decode(node_, v) && std::isfinite(v), "expected a number, got " + describe());
+    return v;
+  }
+
+  std::uint64_t unsigned64() const {
+    check(unquoted_scalar(), "expected a non-negative integer, got " + describe());
+    const std::string& s = node_.Scalar();
+    check(!s.empty() && s.size() <= 19 && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; }),
+          "expected a non-negative integer below 10^19, got " + describe());
+    return std::stoull(s);
+  }
+
+  std::string text() const {
+    check(node_.IsScalar(), "expected a string, got " + describe());
+    return node_.Scalar();
+  }
+
+  std::string describe() const {
+    if (!node_.IsDefined() || node_.IsNull()) return "nothing";
+    if (node_.IsMap()) return "a map";
+    if (node_.IsSequence()) return "a list";
+    return std::string(unquoted_scalar() ? "" : "the string ") + "'" + node_.Scalar() + "'";
+  }
+
+ private:
+  Field child(const std::string& key) const {
+    return Field(YAML::Node(), path_.empty() ? key : path_ + "." + key, *file_);
+  }
+  bool unquoted_scalar() const {
+    const std::string tag = node_.Tag();
+    return node_.IsScalar() && tag != "!" && tag != "tag:yaml.org,2002:str";
+  }
+
+  YAML::Node node_;
+  std::string path_;
+  const std::string* file_;
+};
+
+fs::path resolve_scenario(const std::string& p, const fs::path& spec_dir) {
+  const fs::path rel(p);
+  std::vector<fs::path> candidates{rel};
+  if (rel.is_relative()) candidates.insert(candidates.end(), {spec_dir / rel, spec_dir.parent_path() / rel});
+  for (const fs::path& c : candidates) {
+    std::error_code ec;
+    if (fs::is_regular_file(c, ec)) return fs::absolute(c).lexically_normal();
+  }
+  return {};
+}
+
+bool known_process(const std::string& name, int sheep_count, bool allow_any) {
+  if (allow_any && name == "any") return true;
+  if (name == "world" || name == "sheepdog") return true;
+  if (name.rfind("sheep-", 0) != 0 || name.size() == 6) return false;
+  const std::string digits = name.substr(6);
+  if (!std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; })) return false;
+  if (digits.size() > 6) return false;
+  const int id = std::stoi(digits);
+  return id >= 1 && id <= sheep_count;
+}
+
+// ------------------------------------------------------------------------------------------------
+// Cells, outcomes, results.csv
+
+struct Cell {
+  std::size_t index = 0;
+  std::string scenario;       ///< resolved path
+  std::string scenario_name;  ///< the scenario's name:
+  double loss = 0.0;
+  std::string qos;
+  std::uint64_t seed = 0;
+  int domain = 0;
+  std::string name;  ///< <scenario>-loss<L>-<qos>-s<seed>
+  fs::path dir;
+};
+
+std::string fmt_loss(double loss) {
+  std::ostringstream s;
+  s << std::setprecision(6) << loss;
+  return s.str();
+}
+
+std::string describe_cell(const Cell& c) {
+  return c.scenario_name + " loss " + fmt_loss(c.loss) + " " + c.qos + " s" + std::to_string(c.seed);
+}
+
+// The numeric figures of summary.json that go into results.csv, by dotted path.
+const std::vector<std::string>& figure_columns() {
+  static const std::vector<std::string> columns = [] {
+    std::vector<std::string> c{"sim_time_s",      "wall_time_s",     "real_time_factor", "ticks",
+                               "path_length_m",   "cf_travel_m",     "dog_travel_m",     "max_distortion",
+                               "mean_distortion", "contacts",        "min_clearance_m",  "min_sheep_distance_m",
+                               "commands_missed", "commands_late"};
+    for (const char* group : {"rtt_us", "tick_rtt_us"})
+      for (const char* k : {"p50", "p95", "p99", "max", "samples"}) c.push_back(std::string(group) + "." + k);
+    for (const char* k : {"sent", "received", "lost", "late", "loss_ratio"}) c.push_back(std::string("links.command.") + k);
+    for (const char* k : {"sent", "received", "lost", "loss_ratio"}) c.push_back(std::string("links.observation.") + k);
+    return c;
+  }();
+  return columns;
+}
+
+const nlohmann::json* at_path(const nlohmann::json& j, const std::string& dotted) {
+  const nlohmann::json* node = &j;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t dot = dotted.find('.', start);
+    const std::string key = dotted.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    if (!node->is_object()) return nullptr;
+    const auto it = node->find(key);
+    if (it == node->end()) return nullptr;
+    node = &*it;
+    if (dot == std::string::npos) return node;
+    start = dot + 1;
+  }
+}
+
+std::string csv_cell(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+std::string number_cell(const nlohmann::json* v) {
+  if (!v) return "";
+  if (v->is_boolean()) return v->get<bool>() ? "1" : "0";
+  if (v->is_number_integer() || v->is_number_unsigned()) return v->dump();
+  if (v->is_number_float()) {
+    const double x = v->get<double>();
+    return std::isfinite(x) ? fmt_number(x) : "";
+  }
+  return "";
+}
+
+std::string csv_header() {
+  std::string h = "scenario,loss,qos,seed,exit_code,reached_goal";
+  for (const std::string& c : figure_columns()) h += "," + c;
+  return h + ",run_wall_s,domain,end_reason,run_dir";
+}
+
+struct Outcome {
+  int exit_code = kExitRuntime;  ///< herd run's status; 128 + signal when killed
+  bool started = false;
+  double wall_s = 0.0;           ///< measured here: the whole herd run, startup included
+  nlohmann::json summary = nlohmann::json::object();
+  std::string problem;           ///< why it could not start
+};
+
+std::string csv_row(const Cell& c, const Outcome& o) {
+  std::string r = csv_cell(c.scenario_name) + "," + fmt_loss(c.loss) + "," + c.qos + "," + std::to_string(c.seed) +
+                  "," + std::to_string(o.exit_code) + ",";
+  const nlohmann::json* reached = at_path(o.summary, "reached_goal");
+  if (reached && reached->is_boolean())
+    r += reached->get<bool>() ? "1" : "0";
+  else if (o.exit_code == kExitGoalReached || o.exit_code == kExitNotReached)
+    r += o.exit_code == kExitGoalReached ? "1" : "0";
+  else
+    r += "0";
+  for (const std::string& col : figure_columns()) r += "," + number_cell(at_path(o.summary, col));
+  std::string reason = o.summary.value("end_reason", "");
+  if (o.summary.contains("failure") && o.summary["failure"].is_string()) reason = o.summary["failure"].get<std::string>();
+  if (!o.problem.empty()) reason = o.problem;
+  r += "," + fmt_number(o.wall_s) + "," + std::to_string(c.domain) + "," + csv_cell(reason) + "," +
+       csv_cell((fs::path("runs") / c.name).string());
+  return r;
+}
+
+/// The first error a failed run logged ("[world] [error] ..." or "error: ..."), for its row.
+std::string first_error(const fs::path& log) {
+  std::ifstream in(log);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::size_t at = line.find("] [error] ");
+    if (at != std::string::npos) {
+      const std::size_t open = line.rfind('[', at);
+      return line.substr(open == std::string::npos ? 0 : open).substr(0, 240);
+    }
+    if (line.rfind("error: ", 0) == 0) return line.substr(0, 240);
+  }
+  return "";
+}
+
+nlohmann::json read_summary(const fs::path& dir) {
+  std::ifstream in(dir / "summary.json");
+  if (!in) return nlohmann::json::object();
+  nlohmann::json s = nlohmann::json::parse(in, nullptr, false);
+  return s.is_object() ? s : nlohmann::json::object();
+}
+
+std::string outcome_text(const Outcome& o) {
+  const nlohmann::json* t = at_path(o.summary, "sim_time_s");
+  const std::string sim = t && t->is_number() ? " " + fmt_number(std::round(t->get<double>() * 10) / 10) + " s" : "";
+  if (o.exit_code == kExitGoalReached) return "goal" + sim;
+  if (o.exit_code == kExitNotReached) return "not reached (" + o.summary.value("end_reason", "?") + ")" + sim;
+  std::string why = o.problem;
+  if (why.empty() && o.summary.contains("failure") && o.summary["failure"].is_string())
+    why = o.summary["failure"].get<std::string>();
+  return "FAILED, exit " + std::to_string(o.exit_code) + (why.empty() ? "" : " (" + why + ")");
+}
+
+std::string fmt_duration(double s) {
+  const long n = std::lround(std::max(0.0, s));
+  char buf[32];
+  if (n >= 3600)
+    std::snprintf(buf, sizeof buf, "%ldh%02ldm", n / 3600, (n / 60) % 60);
+  else if (n >= 60)
+    std::snprintf(buf, sizeof buf, "%ldm%02lds", n / 60, n % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%lds", n);
+  return buf;
+}
+
+// ------------------------------------------------------------------------------------------------
+// The progress bar on stderr: redrawn in place on a terminal, one line per finished run otherwise.
+
+class Progress {
+ public:
+  Progress(std::size_t total, int jobs) : total_(total), jobs_(jobs), tty_(isatty(STDERR_FILENO) == 1) {}
+
+  void started(std::size_t index) { running_[index] = Clock::now(); }
+
+  void finished(std::size_t index, double wall_s, const std::string& last) {
+    running_.erase(index);
+    ++done_;
+    wall_sum_ += wall_s;
+    last_ = last;
+    draw(true);
+  }
+
+  void message(const std::string& text) {
+    if (tty_ && drawn_) std::fprintf(stderr, "\r\033[K");
+    std::fprintf(stderr, "%s\n", text.c_str());
+    if (tty_ && drawn_) draw(false);
+  }
+
+  /// Redraws at most once a second (terminal only), so the time left counts down.
+  void tick() {
+    if (!tty_ || Clock::now() - last_draw_ < std::chrono::seconds(1)) return;
+    draw(false);
+  }
+
+  void close() {
+    if (tty_ && drawn_) std::fprintf(stderr, "\n");
+    drawn_ = false;
+  }
+
+ private:
+  void draw(bool finished_one) {
+    if (!tty_ && !finished_one) return;
+    constexpr int kWidth = 30;
+    const int filled = total_ ? static_cast<int>(kWidth * done_ / total_) : kWidth;
+    std::string bar(static_cast<std::size_t>(filled), '=');
+    if (filled < kWidth) bar += '>' + std::string(static_cast<std::size_t>(kWidth - filled - 1), ' ');
+    const std::size_t left = total_ - done_;
+    std::string eta = "time left unknown yet";
+    if (done_ > 0) {
+      const double mean = wall_sum_ / static_cast<double>(done_);
+      double remaining = mean * static_cast<double>(left - running_.size());
+      for (const auto& [index, since] : running_)
+        remaining += std::max(0.0, mean - std::chrono::duration<double>(Clock::now() - since).count());
+      eta = "~" + fmt_duration(remaining / std::max(1, jobs_)) + " left";
+    }
+    std::string line = "[" + bar + "] " + std::to_string(done_) + "/" + std::to_string(total_) + " runs, " +
+                       std::to_string(left) + " left, " + eta;
+    if (!last_.empty()) line += " (last: " + last_ + ")";
+    struct winsize ws {};
+    if (tty_ && ioctl(STDERR_FILENO, TIOCGWINSZ, &ws) == 0 && ws.ws_col > 10 && line.size() >= ws.ws_col)
+      line = line.substr(0, ws.ws_col - 4) + "...";  // a wrapped line would defeat the \r redraw
+    if (tty_)
+      std::fprintf(stderr, "\r%s\033[K", line.c_str());
+    else
+      std::fprintf(stderr, "%s\n", line.c_str());
+    std::fflush(stderr);
+    drawn_ = true;
+    last_draw_ = Clock::now();
+  }
+
+  std::size_t total_;
+  int jobs_;
+  bool tty_;
+  bool drawn_ = false;
+  std::size_t done_ = 0;
+  double wall_sum_ = 0.0;
+  std::string last_;
+  std::map<std::size_t, Clock::time_point> running_;
+  Clock::time_point last_draw_{};
+};
+
+std::string default_out_dir(const std::string& name) {
+  char stamp[32];
+  const std::time_t now = std::time(nullptr);
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
+  return (fs::path("runs") / (name + "-" + stamp)).string();
+}
+
+int exit_code_of(int wait_status) {
+  if (WIFEXITED(wait_status)) return WEXITSTATUS(wait_status);
+  if (WIFSIGNALED(wait_status)) return 128 + WTERMSIG(wait_status);
+  return kExitRuntime;
+}
+
+/// Runs argv to its end (output inherited); false if it could not run or failed, or on a stop signal.
+bool run_plot(const std::vector<std::string>& argv) {
+  Supervisor sup;
+  try {
+    sup.start({"plot", argv, ""});
+  } catch (const std::exception&) {
+    return false;
+  }
+  while (sup.any_running()) {
+    if (stop_requested()) {
+      sup.stop_all(2000);
+      return false;
+    }
+    sup.reap();
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  const int s = sup.children().at("plot").status;
+  return WIFEXITED(s) && WEXITSTATUS(s) == 0;
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------------------------------------
+
+SweepSpec load_sweep_spec(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ScenarioError(path, "(file)", "cannot read the file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  YAML::Node root;
+  try {
+    std::vector<YAML::Node> docs = YAML::LoadAll(buffer.str());
+    if (docs.size() > 1) throw ScenarioError(path, "(yaml)", "expected one YAML document, got " + std::to_string(docs.size()));
+    if (!docs.empty()) root = docs.front();
+  } catch (const YAML::Exception& e) {
+    const std::string where = e.mark.is_null() ? std::string()
+                                               : "line " + std::to_string(e.mark.line + 1) + ", column " +
+                                                     std::to_string(e.mark.column + 1) + ": ";
+    throw ScenarioError(path, "(yaml)", where + e.msg);
+  }
+  const Field top(root, "", path);
+  top.check_keys({"name", "scenarios", "loss", "qos", "seeds", "link", "max_time"});
+
+  SweepSpec spec;
+  const Field name = top.require("name");
+  spec.name = name.text();
+  name.check(!spec.name.empty() && spec.name.find('/') == std::string::npos && spec.name != "." && spec.name != "..",
+             "must be a non-empty name without '/', got " + name.describe());
+
+  const fs::path spec_dir = fs::absolute(fs::path(path)).parent_path();
+  std::vector<int> sheep_counts;
+  for (const Field& f : top.require("scenarios").items()) {
+    const std::string p = f.text();
+    const fs::path resolved = resolve_scenario(p, spec_dir);
+    f.check(!resolved.empty(), "no such file '" + p + "' (looked in the current directory, " + spec_dir.string() +
+                                   " and " + spec_dir.parent_path().string() + ")");
+    const Scenario s = load_scenario(resolved.string());  // throws ScenarioError naming that file
+    f.check(std::find(spec.scenario_names.begin(), spec.scenario_names.end(), s.def.name) == spec.scenario_names.end(),
+            "a second scenario named '" + s.def.name + "' (" + p + "): the run directories would collide");
+    spec.scenarios.push_back(resolved.string());
+    spec.scenario_names.push_back(s.def.name);
+    sheep_counts.push_back(static_cast<int>(s.formation.ids.size()));
+  }
+
+  if (const auto f = top.optional("loss")) {
+    for (const Field& item : f->items()) {
+      const double v = item.number();
+      item.check(v >= 0.0 && v <= 1.0, "a probability must lie in [0, 1], got " + fmt_number(v));
+      item.check(std::find(spec.loss.begin(), spec.loss.end(), v) == spec.loss.end(), "duplicate value " + fmt_number(v));
+      spec.loss.push_back(v);
+    }
+  } else {
+    spec.loss = {0.0};
+  }
+
+  if (const auto f = top.optional("qos")) {
+    for (const Field& item : f->items()) {
+      const std::string q = item.text();
+      item.check(q == "reliable" || q == "best_effort", "expected reliable or best_effort, got " + item.describe());
+      item.check(std::find(spec.qos.begin(), spec.qos.end(), q) == spec.qos.end(), "duplicate value '" + q + "'");
+      spec.qos.push_back(q);
+    }
+  } else {
+    spec.qos = {"reliable"};
+  }
+
+  if (const auto f = top.optional("seeds")) {
+    for (const Field& item : f->items()) {
+      const std::uint64_t v = item.unsigned64();
+      item.check(std::find(spec.seeds.begin(), spec.seeds.end(), v) == spec.seeds.end(),
+                 "duplicate value " + std::to_string(v));
+      spec.seeds.push_back(v);
+    }
+  } else {
+    spec.seeds = {1};
+  }
+
+  if (const auto f = top.optional("link")) {
+    f->check_keys({"from", "to"});
+    for (const char* end : {"from", "to"}) {
+      const auto e = f->optional(end);
+      if (!e) continue;
+      const std::string v = e->text();
+      for (std::size_t k = 0; k < spec.scenarios.size(); ++k)
+        e->check(known_process(v, sheep_counts[k], true),
+                 "unknown process '" + v + "' for scenario " + spec.scenario_names[k] +
+                     " (any, world, sheepdog, sheep-1 .. sheep-" + std::to_string(sheep_counts[k]) + ")");
+      (std::string(end) == "from" ? spec.link_from : spec.link_to) = v;
+    }
+  }
+
+  if (const auto f = top.optional("max_time")) {
+    const double v = f->number();
+    f->check(v > 0.0, "must be > 0, got " + fmt_number(v));
+    spec.max_time = v;
+  }
+  return spec;
+}
+
+std::string sweep_fault_yaml(const SweepSpec& spec, double loss, std::uint64_t seed) {
+  std::ostringstream y;
+  y << "# written by herd sweep " << spec.name << ": Bernoulli loss " << fmt_loss(loss) << " on " << spec.link_from
+    << " -> " << spec.link_to << "\n";
+  y << "faults:\n";
+  y << "  seed: " << seed << "\n";
+  if (loss > 0.0)
+    y << "  links:\n    - {from: " << spec.link_from << ", to: " << spec.link_to << ", loss: " << fmt_loss(loss)
+      << "}\n";
+  else
+    y << "  links: []\n";
+  return y.str();
+}
+
+int sweep(const SweepOptions& o) {
+  install_stop_signals();
+  SweepSpec spec;
+  try {
+    spec = load_sweep_spec(o.spec);
+  } catch (const ScenarioError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitBadInput;
+  }
+  if (o.domain_base < 0 || o.domain_base > 199 || o.jobs < 1) {
+    std::fprintf(stderr, "error: --domain-base must lie in [0, 199] and --jobs be >= 1\n");
+    return kExitBadInput;
+  }
+  const int domains = 200 - o.domain_base;
+  const int jobs = std::min(o.jobs, domains);
+  if (spec.max_time)
+    std::fprintf(stderr,
+                 "warning: %s: max_time: not passed on (herd run has no such flag); each scenario's own "
+                 "simulation.max_time applies\n",
+                 o.spec.c_str());
+
+  const fs::path dir = o.out_dir.empty() ? fs::path(default_out_dir(spec.name)) : fs::path(o.out_dir);
+  std::error_code ec;
+  fs::create_directories(dir / "runs", ec);
+  if (ec) {
+    std::fprintf(stderr, "error: cannot create %s: %s\n", (dir / "runs").c_str(), ec.message().c_str());
+    return kExitRuntime;
+  }
+  fs::copy_file(o.spec, dir / "spec.yaml", fs::copy_options::overwrite_existing, ec);
+
+  std::vector<Cell> cells;
+  for (std::size_t si = 0; si < spec.scenarios.size(); ++si)
+    for (double loss : spec.loss)
+      for (const std::string& qos : spec.qos)
+        for (std::uint64_t seed : spec.seeds) {
+          Cell c;
+          c.index = cells.size();
+          c.scenario = spec.scenarios[si];
+          c.scenario_name = spec.scenario_names[si];
+          c.loss = loss;
+          c.qos = qos;
+          c.seed = seed;
+          c.domain = o.domain_base + static_cast<int>(c.index % static_cast<std::size_t>(domains));
+          c.name = c.scenario_name + "-loss" + fmt_loss(loss) + "-" + qos + "-s" + std::to_string(seed);
+          c.dir = dir / "runs" / c.name;
+          cells.push_back(std::move(c));
+        }
+
+  const fs::path results_path = dir / "results.csv";
+  std::ofstream results(results_path, std::ios::trunc);
+  if (!results) {
+    std::fprintf(stderr, "error: cannot write %s\n", results_path.c_str());
+    return kExitRuntime;
+  }
+  results << csv_header() << "\n" << std::flush;
+
+  std::fprintf(stderr, "herd sweep %s: %zu runs (%zu scenario%s x %zu loss x %zu qos x %zu seed%s), %d at a time, "
+               "domains %d..%d; outputs in %s\n",
+               spec.name.c_str(), cells.size(), spec.scenarios.size(), spec.scenarios.size() == 1 ? "" : "s",
+               spec.loss.size(), spec.qos.size(), spec.seeds.size(), spec.seeds.size() == 1 ? "" : "s", jobs,
+               o.domain_base, o.domain_base + std::min(domains, static_cast<int>(cells.size())) - 1, dir.c_str());
+
+  const std::string herd_exe = (exe_dir() / "herd").string();
+  Progress progress(cells.size(), jobs);
+  Supervisor sup;
+  std::map<std::string, std::pair<std::size_t, Clock::time_point>> running;  // child name -> cell, start
+  std::size_t next = 0, goals = 0, misses = 0, failures = 0;
+  bool interrupted = false;
+
+  std::vector<std::pair<std::size_t, std::string>> rows;  // cell index, CSV row
+  auto record = [&](const Cell& c, Outcome out) {
+    rows.emplace_back(c.index, csv_row(c, out));
+    results << rows.back().second << "\n" << std::flush;  // on disk at once: a killed sweep keeps its rows
+    if (out.exit_code == kExitGoalReached)
+      ++goals;
+    else if (out.exit_code == kExitNotReached)
+      ++misses;
+    else
+      ++failures;
+    if (out.summary.contains("qos") && out.summary["qos"].is_string() && out.summary["qos"].get<std::string>() != c.qos)
+      progress.message("warning: " + c.name + ": summary.json says qos " + out.summary["qos"].get<std::string>());
+    progress.finished(c.index, out.wall_s, describe_cell(c) + ": " + outcome_text(out));
+  };
+
+  while (true) {
+    if (stop_requested()) {
+      interrupted = true;
+      break;
+    }
+    while (running.size() < static_cast<std::size_t>(jobs) && next < cells.size()) {
+      const Cell& c = cells[next++];
+      Outcome out;
+      std::error_code e;
+      fs::remove_all(c.dir, e);  // a stale summary.json from an earlier sweep must not be read as this run's
+      fs::create_directories(c.dir, e);
+      const fs::path faults = c.dir / "faults.yaml";
+      if (!e) {
+        std::ofstream f(faults);
+        f << sweep_fault_yaml(spec, c.loss, c.seed);
+        if (!f.good()) e = std::make_error_code(std::errc::io_error);
+      }
+      if (e) {
+        out.problem = "cannot prepare " + c.dir.string() + ": " + e.message();
+        record(c, out);
+        continue;
+      }
+      try {
+        sup.start({c.name,
+                   {herd_exe, "run", c.scenario, "--out", c.dir.string(), "--domain", std::to_string(c.domain), "--qos",
+                    c.qos, "--faults", faults.string(), "--no-plot", "--log-level", "warn", "--agent-log-level", "warn"},
+                   (c.dir / "herd.log").string()});
+      } catch (const std::exception& ex) {
+        out.problem = std::string("could not start herd run: ") + ex.what();
+        record(c, out);
+        continue;
+      }
+      running[c.name] = {c.index, Clock::now()};
+      progress.started(c.index);
+    }
+    if (running.empty() && next >= cells.size()) break;
+
+    for (const Child& child : sup.reap()) {
+      // A Ctrl-C reaches the child's process group too; its exit then is not a result.
+      if (stop_requested()) {
+        interrupted = true;
+        break;
+      }
+      const auto it = running.find(child.name);
+      if (it == running.end()) continue;
+      const Cell& c = cells[it->second.first];
+      Outcome out;
+      out.started = true;
+      out.wall_s = std::chrono::duration<double>(Clock::now() - it->second.second).count();
+      out.exit_code = exit_code_of(child.status);
+      if (out.exit_code == 127) out.problem = "could not start herd run (see " + (c.dir / "herd.log").string() + ")";
+      out.summary = read_summary(c.dir);
+      if (out.exit_code != kExitGoalReached && out.exit_code != kExitNotReached && out.problem.empty() &&
+          !(out.summary.contains("failure") && out.summary["failure"].is_string()))
+        out.problem = first_error(c.dir / "herd.log");
+      running.erase(it);
+      record(c, out);
+    }
+    if (interrupted) break;
+    progress.tick();
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+
+  if (interrupted) {
+    progress.message("herd sweep: stopped by a signal; stopping the current run" +
+                     std::string(running.size() == 1 ? "" : "s"));
+    sup.stop_all(15000);  // herd run stops its own children and writes its summary on SIGTERM
+  }
+  progress.close();
+  results.close();
+  if (jobs > 1) {  // runs end out of order: the file follows the cells' order
+    std::sort(rows.begin(), rows.end());
+    std::ofstream sorted(dir / "results.csv.tmp", std::ios::trunc);
+    sorted << csv_header() << "\n";
+    for (const auto& [index, row] : rows) sorted << row << "\n";
+    sorted.close();
+    if (sorted) fs::rename(dir / "results.csv.tmp", results_path, ec);
+  }
+
+  const std::size_t ran = goals + misses + failures;
+  std::fprintf(stderr, "herd sweep %s: %zu of %zu runs: %zu reached the goal, %zu did not, %zu failed\n",
+               spec.name.c_str(), ran, cells.size(), goals, misses, failures);
+  std::fprintf(stderr, "results           %s\n", results_path.c_str());
+  if (interrupted) {
+    std::fprintf(stderr, "herd sweep: stopped before the end; results.csv holds the %zu finished runs\n", ran);
+    return kExitRuntime;
+  }
+
+  const fs::path script = exe_dir().parent_path() / "share" / "herd" / "plot_sweep.py";
+  std::vector<std::string> plot_cmd{"/usr/bin/python3", script.string(), dir.string()};
+  if (!fs::exists(plot_cmd[0])) plot_cmd = {"/usr/bin/env", "python3", script.string(), dir.string()};
+  if (!fs::exists(script) || !run_plot(plot_cmd))
+    std::fprintf(stderr, "warning: the sweep's table and plots could not be drawn (%s %s)\n", script.c_str(),
+                 dir.c_str());
+  else
+    std::fprintf(stderr, "table             %s\n", (dir / "table.md").c_str());
+
+  return failures == 0 ? 0 : kExitRuntime;
+}
+
+}  // namespace herd::cli
