@@ -56,7 +56,7 @@ else
   INFO="$(read_ids_check)" || die "needs python3-yaml (apt-get install python3-yaml) or a build with bin/herd"
 fi
 NAME="$(sed -n 1p <<<"$INFO")"
-IDS=($(sed -n 2p <<<"$INFO"))
+read -r -a IDS <<<"$(sed -n 2p <<<"$INFO")"
 [ -n "$NAME" ] || NAME="$(basename "$SCENARIO" .yaml)"
 [ ${#IDS[@]} -gt 0 ] || die "$SCENARIO: no sheep"
 [[ "$NAME" =~ ^[A-Za-z0-9_.-]+$ ]] || NAME="$(basename "$SCENARIO" .yaml | tr -c 'A-Za-z0-9_.-\n' _)"

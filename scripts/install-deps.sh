@@ -9,6 +9,9 @@ packages=(
   libeigen3-dev libspdlog-dev libgtest-dev libgmock-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   python3-matplotlib
+  # separate hosts and containers: scripts/netns-cluster.sh (namespaces, loss), scripts/gen-compose.sh
+  # and the compose test (docker-compose validates a file without an engine)
+  iproute2 nftables python3-yaml docker-compose
 )
 
 missing=()

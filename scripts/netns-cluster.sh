@@ -8,7 +8,7 @@
 #
 # Usage: scripts/netns-cluster.sh SCENARIO [--loss P] [--discovery multicast|server]
 #          [--qos reliable|best_effort] [--out DIR] [--domain N] [--build DIR]
-#          [--startup-timeout S] [--log-level LEVEL]
+#          [--deadline-ms MS] [--startup-timeout S] [--log-level LEVEL]
 #
 #   --loss P          each process namespace drops a share P (0 <= P < 1) of the UDP datagrams
 #                     leaving it (nftables, output hook, numgen random): both directions of every
@@ -21,6 +21,10 @@
 #   --out DIR         run directory (default runs/netns-<scenario>-<stamp>); logs in DIR/logs/.
 #   --domain N        DDS domain (default: $HERD_DOMAIN, else 0).
 #   --build DIR       build tree holding bin/herd* (default: build).
+#   --deadline-ms MS  run a copy of the scenario (DIR/scenario.yaml) with simulation.deadline_ms
+#                     set to MS. The world's lockstep deadline adapts only under herd's own fault
+#                     plans; with loss made here it stays fixed (1000 ms unless the scenario sets
+#                     one), and with --loss most ticks wait that long: give a short one.
 #
 # Prints the world's summary (time to goal, round trips, loss measured vs set), exits with the
 # world's status (0 goal, 1 not reached, 2 bad input, 3 runtime failure), and removes every
@@ -39,7 +43,7 @@ skip() { echo "netns-cluster: SKIP: $*" >&2; exit "$SKIP"; }
 
 # --- arguments ----------------------------------------------------------------------------------
 SCENARIO="" LOSS="" DISCOVERY=multicast QOS="${HERD_QOS:-reliable}" OUT="" DOMAIN="${HERD_DOMAIN:-0}"
-BUILD="$ROOT/build" STARTUP_TIMEOUT=60 LOG_LEVEL=info
+BUILD="$ROOT/build" STARTUP_TIMEOUT=60 LOG_LEVEL=info DEADLINE_MS=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --loss) LOSS="${2:?--loss needs a value}"; shift 2 ;;
@@ -50,6 +54,7 @@ while [ $# -gt 0 ]; do
     --build) BUILD="${2:?--build needs a value}"; shift 2 ;;
     --startup-timeout) STARTUP_TIMEOUT="${2:?--startup-timeout needs a value}"; shift 2 ;;
     --log-level) LOG_LEVEL="${2:?--log-level needs a value}"; shift 2 ;;
+    --deadline-ms) DEADLINE_MS="${2:?--deadline-ms needs a value}"; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     -*) die "unknown option '$1' (see --help)" ;;
     *) [ -z "$SCENARIO" ] || die "one scenario only (got '$SCENARIO' and '$1')"; SCENARIO="$1"; shift ;;
@@ -61,6 +66,8 @@ SCENARIO="$(cd "$(dirname "$SCENARIO")" && pwd)/$(basename "$SCENARIO")"
 case "$DISCOVERY" in multicast|server) ;; *) die "--discovery: '$DISCOVERY' is not multicast or server" ;; esac
 [[ "$DOMAIN" =~ ^[0-9]+$ ]] && [ "$DOMAIN" -le 199 ] || die "--domain: '$DOMAIN' is not in [0, 199]"
 [[ "$STARTUP_TIMEOUT" =~ ^[0-9]+([.][0-9]+)?$ ]] || die "--startup-timeout: '$STARTUP_TIMEOUT' is not a number"
+[ -z "$DEADLINE_MS" ] || [[ "$DEADLINE_MS" =~ ^[0-9]+([.][0-9]+)?$ ]] ||
+  die "--deadline-ms: '$DEADLINE_MS' is not a number of milliseconds"
 LOSS_PERMILLE=0
 if [ -n "$LOSS" ]; then
   [[ "$LOSS" =~ ^(0([.][0-9]*)?|[.][0-9]+)$ ]] || die "--loss: '$LOSS' is not a share in [0, 1)"
@@ -87,7 +94,7 @@ fi
 
 # The sheep ids, from `herd check` (which also validates the scenario: exit 2 with its message).
 CHECK="$("$BIN/herd" check "$SCENARIO" 2>&1)" || { echo "$CHECK" >&2; exit 2; }
-SHEEP=($(sed -n 's/^ *sheep \([0-9][0-9]*\):.*/\1/p' <<<"$CHECK"))
+mapfile -t SHEEP < <(sed -n 's/^ *sheep \([0-9][0-9]*\):.*/\1/p' <<<"$CHECK")
 [ ${#SHEEP[@]} -gt 0 ] || die "$SCENARIO: herd check lists no sheep"
 for id in "${SHEEP[@]}"; do [ "$id" -le 200 ] || die "sheep id $id: at most 200 sheep fit the test subnet"; done
 NAME="$(sed -n "s/.*scenario '\\(.*\\)' is valid.*/\\1/p" <<<"$CHECK" | head -n 1)"
@@ -96,6 +103,24 @@ NAME="$(sed -n "s/.*scenario '\\(.*\\)' is valid.*/\\1/p" <<<"$CHECK" | head -n 
 case "$OUT" in /*) ;; *) OUT="$(pwd)/$OUT" ;; esac
 mkdir -p "$OUT/logs"
 LOGS="$OUT/logs"
+
+# --deadline-ms: the scenario with simulation.deadline_ms set (the world announces this text).
+if [ -n "$DEADLINE_MS" ]; then
+  "$PYTHON" -c 'import yaml' 2>/dev/null || die "--deadline-ms needs python3-yaml (apt-get install python3-yaml)"
+  "$PYTHON" - "$SCENARIO" "$OUT/scenario.yaml" "$DEADLINE_MS" <<'EOF' || die "--deadline-ms: cannot rewrite $SCENARIO"
+import sys, yaml
+doc = yaml.safe_load(open(sys.argv[1]))
+doc.setdefault("simulation", {})["deadline_ms"] = float(sys.argv[3])
+with open(sys.argv[2], "w") as f:
+    f.write("# %s with simulation.deadline_ms = %s (scripts/netns-cluster.sh --deadline-ms)\n" % (sys.argv[1], sys.argv[3]))
+    yaml.safe_dump(doc, f, sort_keys=False, default_flow_style=None)
+EOF
+  CHECK2="$("$BIN/herd" check "$OUT/scenario.yaml" 2>&1)" || { echo "$CHECK2" >&2; exit 2; }
+  SCENARIO="$OUT/scenario.yaml"
+elif [ "$LOSS_PERMILLE" -gt 0 ] && ! grep -q 'deadline_ms' "$SCENARIO"; then
+  echo "netns-cluster: note: the world's lockstep deadline stays fixed under loss made outside herd" \
+    "(1000 ms: most lossy ticks wait that long); --deadline-ms MS shortens it" >&2
+fi
 
 # --- the emulated network -----------------------------------------------------------------------
 NET="${HERD_NETNS_NET:-10.231.0}"   # a /24 that exists only inside these namespaces
@@ -219,6 +244,7 @@ echo "  discovery $DISCOVERY${DS_ADDR:+ ($DS_ADDR)}, qos $QOS, domain $DOMAIN, U
   "loss ${LOSS:-0} per datagram leaving each process"
 echo "  world $NET.10, sheepdog $NET.11, sheep N $NET.(20+N); run directory $OUT"
 
+LAUNCH_MS=$(date +%s%3N)
 start w world "$BIN/herd-world" --scenario "$SCENARIO" --out "$OUT" --startup-timeout "$STARTUP_TIMEOUT"
 start d sheepdog "$BIN/herd-sheepdog"
 for id in "${SHEEP[@]}"; do start "s$id" "sheep-$id" "$BIN/herd-sheep" --id "$id"; done
@@ -264,6 +290,13 @@ for role in "${ROLES[@]}"; do
   UDP_IN=$((UDP_IN + a)) UDP_INERR=$((UDP_INERR + b)) UDP_RCVBUF=$((UDP_RCVBUF + c)) UDP_NOPORT=$((UDP_NOPORT + d))
 done
 
+# Discovery time: from the launch to the world's "all N agents present" line.
+READY=""
+stamp="$(sed -n 's/^\[\([0-9:.]*\)\] \[world\] \[info\] all [0-9]* agents present.*/\1/p' "$LOGS/world.log" | head -n 1)"
+if [ -n "$stamp" ] && ready_ms=$(date -d "$(date -d "@$((LAUNCH_MS / 1000))" +%F) $stamp" +%s%3N 2>/dev/null); then
+  READY=$(awk -v a="$LAUNCH_MS" -v b="$ready_ms" 'BEGIN { printf "%.2f", (b - a) / 1000 }')
+fi
+
 # Plot, when matplotlib is there (as herd run does); never fatal.
 if [ -f "$OUT/trajectory.csv" ] && [ -f "$BUILD/share/herd/plot_run.py" ]; then
   "$PYTHON" "$BUILD/share/herd/plot_run.py" "$OUT" >"$LOGS/plot.log" 2>&1 || true
@@ -275,7 +308,7 @@ echo "== $NAME over network namespaces: world exit status $STATUS =="
 if [ -f "$OUT/summary.json" ]; then
   LOSS_SET="${LOSS:-0}" DISCOVERY="$DISCOVERY" UDP_OUT="$UDP_OUT" LOSS_DROPPED="$LOSS_DROPPED" \
   MCAST_DROPPED="$MCAST_DROPPED" UDP_IN="$UDP_IN" UDP_INERR="$UDP_INERR" UDP_RCVBUF="$UDP_RCVBUF" \
-  UDP_NOPORT="$UDP_NOPORT" "$PYTHON" - "$OUT/summary.json" <<'EOF' || true
+  UDP_NOPORT="$UDP_NOPORT" READY="$READY" "$PYTHON" - "$OUT/summary.json" <<'EOF' || true
 import json, os, sys
 s = json.load(open(sys.argv[1]))
 def g(*keys, d=None):
@@ -289,7 +322,13 @@ def num(v, f="{:.2f}"):
     return f.format(v) if isinstance(v, (int, float)) else "n/a"
 reached = g("reached_goal")
 print("reached goal      {}   ({})".format("yes" if reached else "no", g("end_reason", d="?")))
-print("time to goal      {} s simulated{}".format(num(g("sim_time_s")), "" if reached else " (not reached)"))
+if reached:
+    print("time to goal      {} s simulated".format(num(g("sim_time_s"))))
+else:
+    print("simulated time    {} s, goal not reached".format(num(g("sim_time_s"))))
+if os.environ.get("READY"):
+    print("discovery         every agent present {} s after the launch ({})".format(
+        os.environ["READY"], os.environ["DISCOVERY"]))
 print("wall time         {} s, real-time factor {}".format(num(g("wall_time_s")), num(g("real_time_factor"), "{:.1f}")))
 for key, label in (("rtt_us", "command rtt"), ("tick_rtt_us", "per-tick rtt")):
     r = g(key)

@@ -22,9 +22,10 @@ void Inbox::deliver(const msg::Command& command) {
   counts_[id].commands.received(command.seq());
   counts_[id].observations.report(command.observations_received(), command.observations_lost());
   newest_[id] = Arrival{command, now};
-  if (command.tick() == expected_ && waiting_[id] && !slot_[id]) {
+  if (command.tick() == expected_ && !slot_[id]) {
+    // Also from an agent the world stopped waiting for: that is how it learns it is back.
     slot_[id] = Arrival{command, now};
-    if (--pending_ == 0) cv_.notify_all();
+    if (waiting_[id] && --pending_ == 0) cv_.notify_all();
   } else if (command.tick() < expected_) {
     late_.push_back(Arrival{command, now});
   }

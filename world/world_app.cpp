@@ -44,12 +44,16 @@ dds::NodeOptions as_world(dds::NodeOptions o) {
   return o;
 }
 
-AdaptiveDeadline::Params deadline_params(const SimulationParams& sim) {
+// Without faults nothing is lost, and a miss could only come from a slow machine: a fixed 1 s
+// keeps lockstep runs identical whatever else the machine does. Under a fault plan the deadline
+// adapts, or lossy runs would crawl. A deadline in the scenario wins over both.
+AdaptiveDeadline::Params deadline_params(const SimulationParams& sim, bool faults) {
   AdaptiveDeadline::Params p;
-  if (sim.deadline_ms) {
-    // A fixed deadline is an adaptive one that cannot move.
-    p.floor_ms = p.ceiling_ms = *sim.deadline_ms;
-  }
+  p.floor_ms = 5.0;
+  if (sim.deadline_ms)
+    p.floor_ms = p.ceiling_ms = *sim.deadline_ms;  // a fixed deadline is one that cannot move
+  else if (!faults)
+    p.floor_ms = p.ceiling_ms;
   return p;
 }
 }  // namespace
@@ -65,7 +69,7 @@ WorldApp::WorldApp(Scenario scenario, std::string scenario_text, WorldOptions op
       world_(scenario_),
       metrics_(world_),
       recorder_(options_.out_dir, scenario_),
-      deadline_(deadline_params(scenario_.def.simulation)),
+      deadline_(deadline_params(scenario_.def.simulation, options_.node.faults.has_value())),
       agent_(agents_),
       in_contact_(agents_, false) {
   scenario_writer_ = &node_.writer<msg::ScenarioAnnouncementPubSubType>(dds::kScenarioTopic, dds::kDurableWriter);
@@ -84,6 +88,10 @@ WorldApp::WorldApp(Scenario scenario, std::string scenario_text, WorldOptions op
       liveliness_notes_.push_back(std::string(alive == 0 ? "lost" : "alive") + ":" + std::to_string(id));
     };
   }
+  node_.reader<msg::CommandPubSubType>(dds::kHelloTopic, dds::kNoticeReader,
+                                       [this](msg::Command& c, const dds::fdds::SampleInfo&) {
+                                         if (c.run_id() == run_id_) inbox_.deliver(c);
+                                       });
   node_.reader<msg::FaultNoticePubSubType>(dds::kFaultNoticeTopic, dds::kNoticeReader,
                                            [this](msg::FaultNotice& n, const dds::fdds::SampleInfo&) {
                                              if (n.run_id() != run_id_) return;
@@ -219,9 +227,10 @@ void WorldApp::handle_notices() {
   for (const std::string& n : notes) {
     const auto colon = n.find(':');
     const int id = std::stoi(n.substr(colon + 1));
-    if (n.compare(0, colon, "lost") == 0)
+    if (n.compare(0, colon, "lost") == 0) {
+      recorder_.event(world_.t(), "liveliness: " + dds::agent_name(id) + " lost");
       mark_down(id, "DDS liveliness lost");
-    else
+    } else
       recorder_.event(world_.t(), "liveliness: " + dds::agent_name(id) + " is alive");
   }
   for (const msg::FaultNotice& f : faults) {
@@ -424,7 +433,7 @@ int WorldApp::finish(const std::string& reason, int exit_code, bool reached) {
   s["transport"] = options_.node.faults ? "udp+faults" : (options_.node.udp_only ? "udp" : "shm+udp");
   s["miss_policy"] = to_string(scenario_.def.simulation.miss_policy);
   s["deadline_ms"] = deadline_.deadline_ms();
-  s["deadline"] = scenario_.def.simulation.deadline_ms ? "fixed" : "adaptive";
+  s["deadline"] = scenario_.def.simulation.deadline_ms || !options_.node.faults ? "fixed" : "adaptive";
   s["sim_time_s"] = world_.t();
   s["wall_time_s"] = wall_s;
   s["real_time_factor"] = wall_s > 0 ? world_.t() / wall_s : 0.0;

@@ -4,6 +4,7 @@ add_executable(herd_integration_tests
   test_runs.cpp
   test_sensing.cpp
   test_failures.cpp
+  test_faults.cpp
 )
 target_link_libraries(herd_integration_tests PRIVATE herd_dds GTest::gtest_main)
 target_compile_definitions(herd_integration_tests PRIVATE

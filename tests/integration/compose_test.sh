@@ -48,7 +48,9 @@ fi
 # check FILE SHEEP DISCOVERY(0|1): validates one compose file.
 check() {
   local file=$1 sheep=$2 ds=$3 expect=$(( $2 + 2 + $3 ))
-  local resolved="$WORK/$(basename "$1" .yaml).resolved.yaml" err="$WORK/$(basename "$1" .yaml).err"
+  local base resolved err
+  base="$(basename "$1" .yaml)"
+  resolved="$WORK/$base.resolved.yaml" err="$WORK/$base.err"
   if [ "$HAVE_COMPOSE" -eq 1 ]; then
     if ! (cd "$(dirname "$file")" && env -u HERD_DOMAIN -u HERD_IMAGE -u HERD_RUN_DIR \
           docker-compose -f "$file" config) >"$resolved" 2>"$err"; then
@@ -62,10 +64,13 @@ check() {
     cp "$file" "$resolved"
   fi
   [ "$HAVE_YAML" -eq 1 ] || { echo "ok   $(basename "$file"): $expect services (docker-compose)"; return; }
-  "$PYTHON" - "$resolved" "$sheep" "$ds" <<'EOF' || fail "$(basename "$file"): structure"
-import sys, yaml
-path, sheep, ds = sys.argv[1], int(sys.argv[2]), sys.argv[3] == "1"
-doc = yaml.safe_load(open(path))  # merge keys (<<) are resolved by the loader
+  "$PYTHON" - "$resolved" "$sheep" "$ds" "$( [ "$HAVE_COMPOSE" -eq 1 ] && echo resolved || echo raw)" <<'EOF' || fail "$(basename "$file"): structure"
+import re, sys, yaml
+path, sheep, ds, raw = sys.argv[1], int(sys.argv[2]), sys.argv[3] == "1", sys.argv[4] == "raw"
+text = open(path).read()
+if raw:  # not resolved by docker-compose: apply ${VAR:-default} with the defaults
+    text = re.sub(r"\$\{(\w+)(?::?-([^}]*))?\}", lambda m: m.group(2) or "", text)
+doc = yaml.safe_load(text)  # merge keys (<<) are resolved by the loader
 errors = []
 services = doc.get("services") or {}
 expect = sheep + 2 + (1 if ds else 0)

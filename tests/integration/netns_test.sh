@@ -15,9 +15,6 @@ BUILD="${2:?usage: netns_test.sh SOURCE_DIR BUILD_DIR}"
 CLUSTER="$SRC/scripts/netns-cluster.sh"
 PYTHON=/usr/bin/python3
 [ -x "$PYTHON" ] || PYTHON="$(command -v python3)"
-WORK="$BUILD/test-runs/netns"
-rm -rf "$WORK"
-mkdir -p "$WORK"
 
 skip() { echo "SKIP: $*"; exit 77; }
 [ "$(id -u)" -eq 0 ] || skip "network namespaces need root (uid $(id -u))"
@@ -26,6 +23,10 @@ probe="herdt$$-probe"
 ip netns add "$probe" 2>/dev/null || skip "cannot create a network namespace ('ip netns add' failed)"
 ip netns del "$probe"
 command -v nft >/dev/null 2>&1 || skip "nftables (nft) is not installed: the loss and discovery-server runs need it"
+
+WORK="$BUILD/test-runs/netns"
+rm -rf "$WORK"
+mkdir -p "$WORK"
 
 FAILED=0
 fail() { echo "FAIL: $*"; FAILED=1; }
@@ -81,9 +82,12 @@ cluster server 150 "$SCEN" --discovery server --domain 61
 [ "$RC" -eq 0 ] || fail "server: exit status $RC, expected 0 (goal reached)"
 check_summary server 'get("reached_goal") is True' "the goal was not reached"
 
-# open_field, cut to 30 s simulated (3000 ticks: about 15000 commands, plenty for the ratio) so a
-# lossy lockstep run stays short whatever the deadline.
-sed 's/^simulation:.*/simulation: {dt: 0.01, max_time: 30, mode: lockstep}/' "$SCEN" >"$WORK/open_field_30s.yaml"
+# open_field, cut to 30 s simulated (3000 ticks: about 15000 commands, plenty for the ratio), with
+# a fixed 10 ms lockstep deadline: the world adapts its deadline only under herd's own fault plans,
+# and with 20 % loss nearly every tick misses a command, so the default 1000 ms would crawl. A
+# command later than the deadline is counted late, not lost: the ratio does not depend on it.
+sed 's/^simulation:.*/simulation: {dt: 0.01, max_time: 30, mode: lockstep, deadline_ms: 10}/' "$SCEN" \
+  >"$WORK/open_field_30s.yaml"
 cluster loss 240 "$WORK/open_field_30s.yaml" --loss 0.2 --qos best_effort --domain 62
 case "$RC" in 0|1) ;; *) fail "loss: exit status $RC, expected 0 or 1 (a finished run)" ;; esac
 check_summary loss 'abs(get("links", "command", "loss_ratio") - 0.2) <= 0.05' \

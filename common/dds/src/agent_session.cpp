@@ -68,6 +68,7 @@ void AgentSession::start(Answer answer) {
   command_.run_id(run_id_);
   command_.agent(agent_id_);
   command_writer_ = &node_.writer<msg::CommandPubSubType>(command_topic(agent_id_), node_.per_tick(kCommandWriter));
+  hello_writer_ = &node_.writer<msg::CommandPubSubType>(kHelloTopic, kNoticeWriter);
   observation_reader_ = &node_.reader<msg::ObservationPubSubType>(
       observation_topic(agent_id_), node_.per_tick(kObservationReader),
       [this](msg::Observation& o, const fdds::SampleInfo&) { on_observation(o); });
@@ -96,7 +97,7 @@ int AgentSession::serve() {
   auto last_hello = std::chrono::steady_clock::time_point{};
   while (!ended_ && !stop_requested()) {
     const bool matched = command_writer_->matched().current() > 0 &&
-                         observation_reader_->matched().current() > 0;
+                         observation_reader_->matched().current() > 0 && hello_writer_->matched().current() > 0;
     if (matched) world_seen = true;
     if (world_seen && !matched && !ended_) {
       // The end announcement may still be on its way, or a partition may be cutting us off:
@@ -118,7 +119,7 @@ int AgentSession::serve() {
       hello.agent(agent_id_);
       hello.tick(kHelloTick);
       hello.agent_sent_ns(now_ns());
-      command_writer_->write(hello);
+      hello_writer_->write(hello);
       last_hello = std::chrono::steady_clock::now();
     }
     std::this_thread::sleep_for(observed_ ? 20ms : 5ms);

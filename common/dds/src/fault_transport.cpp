@@ -94,11 +94,14 @@ class FaultTransport : public fdrtps::ChainingTransport {
 
   bool CloseInputChannel(const frtps::Locator_t& loc) override {
     {
-      // Nothing may be delivered to a receiver that is going away.
+      // Nothing delayed may be delivered to a receiver that is going away.
       std::lock_guard<std::mutex> lock(queue_mutex_);
+      closing_ = true;
       queue_ = {};
     }
-    std::lock_guard<std::mutex> lock(deliver_mutex_);
+    // Let a delayed delivery in progress finish, but do not hold the lock while the low-level
+    // transport joins its receive thread, which may be waiting for this very lock.
+    { std::lock_guard<std::mutex> wait_for_delivery(deliver_mutex_); }
     return fdrtps::ChainingTransport::CloseInputChannel(loc);
   }
 
@@ -148,6 +151,7 @@ class FaultTransport : public fdrtps::ChainingTransport {
     if (delay <= 0.0) return deliver(next, buf, size, local, remote);
     ++descriptor_.counters->delayed;
     std::lock_guard<std::mutex> lock(queue_mutex_);
+    if (closing_) return;
     queue_.push({std::chrono::steady_clock::now() + std::chrono::microseconds(long(delay * 1000)), next_id_++, next,
                  std::vector<std::uint8_t>(buf, buf + size), local, remote});
     queue_cv_.notify_one();
@@ -223,6 +227,7 @@ class FaultTransport : public fdrtps::ChainingTransport {
   std::priority_queue<Pending, std::vector<Pending>, std::greater<Pending>> queue_;
   std::uint64_t next_id_ = 0;
   bool stopping_ = false;
+  bool closing_ = false;
   std::thread delivery_;
 };
 

@@ -51,6 +51,7 @@ class AgentSession {
   std::unique_ptr<Scenario> scenario_;
   Answer answer_;
   Writer<msg::Command>* command_writer_ = nullptr;
+  Writer<msg::Command>* hello_writer_ = nullptr;
   Reader<msg::Observation>* observation_reader_ = nullptr;
   msg::Command command_;
   std::atomic<bool> observed_{false};

@@ -10,6 +10,9 @@ inline const std::string kControlTopic = "herd/control";
 inline const std::string kSheepdogStatusTopic = "herd/status/sheepdog";
 inline const std::string kClockTopic = "herd/clock";
 inline const std::string kFaultNoticeTopic = "herd/faults";
+// Hellos travel apart from the commands, so that a command's DDS sequence number depends on the
+// tick alone (the fault transport keys its loss draws on it) and not on how many hellos it took.
+inline const std::string kHelloTopic = "herd/hello";
 
 /// "sheep-3", or "sheepdog" for id 0.
 inline std::string agent_name(int id) { return id == 0 ? "sheepdog" : "sheep-" + std::to_string(id); }
