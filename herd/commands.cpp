@@ -186,6 +186,17 @@ int run(const RunOptions& o) {
     return argv;
   };
 
+  if (o.statistics) {
+    // Fast DDS's own switch: every participant created with this in its environment publishes
+    // these statistics topics, which the project does not measure itself (retransmissions,
+    // heartbeats, acknowledgements, network and history latency per locator and endpoint).
+    setenv("FASTDDS_STATISTICS",
+           "HISTORY_LATENCY_TOPIC;NETWORK_LATENCY_TOPIC;PUBLICATION_THROUGHPUT_TOPIC;"
+           "SUBSCRIPTION_THROUGHPUT_TOPIC;RTPS_SENT_TOPIC;RTPS_LOST_TOPIC;RESENT_DATAS_TOPIC;"
+           "HEARTBEAT_COUNT_TOPIC;ACKNACK_COUNT_TOPIC;NACKFRAG_COUNT_TOPIC;GAP_COUNT_TOPIC;DATA_COUNT_TOPIC;"
+           "DISCOVERY_TOPIC;SAMPLE_DATAS_TOPIC;PHYSICAL_DATA_TOPIC",
+           1);
+  }
   const fs::path bin = exe_dir();
   Supervisor sup;
   std::map<std::string, Child> templates;

@@ -19,6 +19,7 @@ struct RunOptions {
   std::string qos;                ///< QoS set of the per-tick topics (empty: $HERD_QOS, else reliable)
   std::string miss_policy;        ///< lockstep: hold or zero (empty: the scenario's)
   bool udp = false;               ///< UDP only (always on when a fault plan is in force)
+  bool statistics = false;        ///< Fast DDS statistics DataWriters in every process
 };
 
 int run(const RunOptions& options);

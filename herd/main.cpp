@@ -31,6 +31,8 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--miss-policy", run.miss_policy, "lockstep: a missing command is held (hold) or zero (zero)")
       ->check(CLI::IsMember({"hold", "zero"}));
   run_cmd->add_flag("--udp", run.udp, "UDP only, no shared memory (implied by a fault plan)");
+  run_cmd->add_flag("--statistics", run.statistics,
+                    "enable Fast DDS's statistics topics in every process (for Fast DDS Monitor and the like)");
 
   cli::SweepOptions sweep;
   auto* sweep_cmd = app.add_subcommand("sweep", "run a grid of experiments (scenario x loss x QoS x seed), compare them");

@@ -5,6 +5,7 @@ add_executable(herd_integration_tests
   test_sensing.cpp
   test_failures.cpp
   test_faults.cpp
+  test_statistics.cpp
 )
 target_link_libraries(herd_integration_tests PRIVATE herd_dds GTest::gtest_main)
 target_compile_definitions(herd_integration_tests PRIVATE
