@@ -5,6 +5,7 @@
 
 #include "herd/dds/process.hpp"
 #include "herd/scenario.hpp"
+#include "herd/yaml_field.hpp"
 
 #include <sys/ioctl.h>
 #include <sys/wait.h>
@@ -20,7 +21,6 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
-#include <iomanip>
 #include <map>
 #include <sstream>
 #include <thread>
@@ -38,126 +38,11 @@ fs::path exe_dir() { return fs::read_symlink("/proc/self/exe").parent_path(); }
 // ------------------------------------------------------------------------------------------------
 // The spec file, read as strictly as the scenario loader reads a scenario.
 
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diag = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diag = up;
-    }
-  }
-  return row[b.size()];
-}
+using yaml_field::Field;
+using yaml_field::fmt;
 
-std::string fmt_number(double x) {
-  std::ostringstream s;
-  s << std::setprecision(10) << x;
-  return s.str();
-}
-
-class Field {
- public:
-  Field(YAML::Node node, std::string path, const std::string& file)
-      : node_(std::move(node)), path_(std::move(path)), file_(&file) {}
-
-  const std::string& path() const { return path_; }
-  bool is_sequence() const { return node_.IsSequence(); }
-
-  [[noreturn]] void fail(const std::string& problem) const { throw ScenarioError(*file_, path_, problem); }
-  void check(bool ok, const std::string& problem) const {
-    if (!ok) fail(problem);
-  }
-
-  void check_keys(const std::vector<std::string>& known) const {
-    check(node_.IsMap(), "expected a map, got " + describe());
-    std::vector<std::string> seen;
-    for (const auto& kv : node_) {
-      check(kv.first.IsScalar(), "field names must be plain words");
-      const std::string key = kv.first.Scalar();
-      const Field f = child(key);
-      f.check(std::find(seen.begin(), seen.end(), key) == seen.end(), "duplicate field '" + key + "'");
-      seen.push_back(key);
-      if (std::find(known.begin(), known.end(), key) != known.end()) continue;
-      std::string best;
-      std::size_t best_d = 3;
-      for (const std::string& k : known) {
-        const std::size_t d = edit_distance(key, k);
-        if (d < best_d) best_d = d, best = k;
-      }
-      std::string all;
-      for (const std::string& k : known) all += (all.empty() ? "" : ", ") + k;
-      f.fail("unknown field '" + key + "'" +
-             (best.empty() ? " (known fields: " + all + ")" : ", did you mean '" + best + "'?"));
-    }
-  }
-
-  std::optional<Field> optional(const char* key) const {
-    const YAML::Node n = node_[key];
-    if (!n.IsDefined() || n.IsNull()) return std::nullopt;
-    return Field(n, child(key).path_, *file_);
-  }
-
-  Field require(const char* key) const {
-    std::optional<Field> f = optional(key);
-    if (!f) child(key).fail("missing required field");
-    return *f;
-  }
-
-  /// A non-empty list; a single scalar counts as a list of one.
-  std::vector<Field> items() const {
-    if (node_.IsScalar()) return {*this};
-    check(node_.IsSequence(), "expected a list, got " + describe());
-    check(node_.size() > 0, "expected at least one value, got an empty list");
-    std::vector<Field> out;
-    for (std::size_t i = 0; i < node_.size(); ++i)
-      out.emplace_back(node_[i], path_ + "[" + std::to_string(i) + "]", *file_);
-    return out;
-  }
-
-  double number() const {
-    check(unquoted_scalar(), "expected a number, got " + describe());
-    double v = 0.0;
-    check(YAML::convert<double>::decode(node_, v) && std::isfinite(v), "expected a number, got " + describe());
-    return v;
-  }
-
-  std::uint64_t unsigned64() const {
-    check(unquoted_scalar(), "expected a non-negative integer, got " + describe());
-    const std::string& s = node_.Scalar();
-    check(!s.empty() && s.size() <= 19 && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; }),
-          "expected a non-negative integer below 10^19, got " + describe());
-    return std::stoull(s);
-  }
-
-  std::string text() const {
-    check(node_.IsScalar(), "expected a string, got " + describe());
-    return node_.Scalar();
-  }
-
-  std::string describe() const {
-    if (!node_.IsDefined() || node_.IsNull()) return "nothing";
-    if (node_.IsMap()) return "a map";
-    if (node_.IsSequence()) return "a list";
-    return std::string(unquoted_scalar() ? "" : "the string ") + "'" + node_.Scalar() + "'";
-  }
-
- private:
-  Field child(const std::string& key) const {
-    return Field(YAML::Node(), path_.empty() ? key : path_ + "." + key, *file_);
-  }
-  bool unquoted_scalar() const {
-    const std::string tag = node_.Tag();
-    return node_.IsScalar() && tag != "!" && tag != "tag:yaml.org,2002:str";
-  }
-
-  YAML::Node node_;
-  std::string path_;
-  const std::string* file_;
-};
+// Figures in results.csv, the progress line and spec errors carry 10 significant digits.
+std::string fmt_number(double x) { return fmt(x, 10); }
 
 fs::path resolve_scenario(const std::string& p, const fs::path& spec_dir) {
   const fs::path rel(p);
@@ -196,14 +81,8 @@ struct Cell {
   fs::path dir;
 };
 
-std::string fmt_loss(double loss) {
-  std::ostringstream s;
-  s << std::setprecision(6) << loss;
-  return s.str();
-}
-
 std::string describe_cell(const Cell& c) {
-  return c.scenario_name + " loss " + fmt_loss(c.loss) + " " + c.qos + " s" + std::to_string(c.seed);
+  return c.scenario_name + " loss " + fmt(c.loss) + " " + c.qos + " s" + std::to_string(c.seed);
 }
 
 // The numeric figures of summary.json that go into results.csv, by dotted path.
@@ -270,7 +149,7 @@ struct Outcome {
 };
 
 std::string csv_row(const Cell& c, const Outcome& o) {
-  std::string r = csv_cell(c.scenario_name) + "," + fmt_loss(c.loss) + "," + c.qos + "," + std::to_string(c.seed) +
+  std::string r = csv_cell(c.scenario_name) + "," + fmt(c.loss) + "," + c.qos + "," + std::to_string(c.seed) +
                   "," + std::to_string(o.exit_code) + ",";
   const nlohmann::json* reached = at_path(o.summary, "reached_goal");
   if (reached && reached->is_boolean())
@@ -451,29 +330,19 @@ SweepSpec load_sweep_spec(const std::string& path) {
   if (!in) throw ScenarioError(path, "(file)", "cannot read the file");
   std::stringstream buffer;
   buffer << in.rdbuf();
-  YAML::Node root;
-  try {
-    std::vector<YAML::Node> docs = YAML::LoadAll(buffer.str());
-    if (docs.size() > 1) throw ScenarioError(path, "(yaml)", "expected one YAML document, got " + std::to_string(docs.size()));
-    if (!docs.empty()) root = docs.front();
-  } catch (const YAML::Exception& e) {
-    const std::string where = e.mark.is_null() ? std::string()
-                                               : "line " + std::to_string(e.mark.line + 1) + ", column " +
-                                                     std::to_string(e.mark.column + 1) + ": ";
-    throw ScenarioError(path, "(yaml)", where + e.msg);
-  }
+  const YAML::Node root = yaml_field::load_document(buffer.str(), path);
   const Field top(root, "", path);
   top.check_keys({"name", "scenarios", "loss", "qos", "seeds", "link", "max_time"});
 
   SweepSpec spec;
-  const Field name = top.require("name");
+  const Field name = top.require_non_null("name");
   spec.name = name.text();
   name.check(!spec.name.empty() && spec.name.find('/') == std::string::npos && spec.name != "." && spec.name != "..",
              "must be a non-empty name without '/', got " + name.describe());
 
   const fs::path spec_dir = fs::absolute(fs::path(path)).parent_path();
   std::vector<int> sheep_counts;
-  for (const Field& f : top.require("scenarios").items()) {
+  for (const Field& f : top.require_non_null("scenarios").one_or_more()) {
     const std::string p = f.text();
     const fs::path resolved = resolve_scenario(p, spec_dir);
     f.check(!resolved.empty(), "no such file '" + p + "' (looked in the current directory, " + spec_dir.string() +
@@ -486,8 +355,8 @@ SweepSpec load_sweep_spec(const std::string& path) {
     sheep_counts.push_back(static_cast<int>(s.formation.ids.size()));
   }
 
-  if (const auto f = top.optional("loss")) {
-    for (const Field& item : f->items()) {
+  if (const auto f = top.optional_non_null("loss")) {
+    for (const Field& item : f->one_or_more()) {
       const double v = item.number();
       item.check(v >= 0.0 && v <= 1.0, "a probability must lie in [0, 1], got " + fmt_number(v));
       item.check(std::find(spec.loss.begin(), spec.loss.end(), v) == spec.loss.end(), "duplicate value " + fmt_number(v));
@@ -497,8 +366,8 @@ SweepSpec load_sweep_spec(const std::string& path) {
     spec.loss = {0.0};
   }
 
-  if (const auto f = top.optional("qos")) {
-    for (const Field& item : f->items()) {
+  if (const auto f = top.optional_non_null("qos")) {
+    for (const Field& item : f->one_or_more()) {
       const std::string q = item.text();
       item.check(q == "reliable" || q == "best_effort", "expected reliable or best_effort, got " + item.describe());
       item.check(std::find(spec.qos.begin(), spec.qos.end(), q) == spec.qos.end(), "duplicate value '" + q + "'");
@@ -508,9 +377,10 @@ SweepSpec load_sweep_spec(const std::string& path) {
     spec.qos = {"reliable"};
   }
 
-  if (const auto f = top.optional("seeds")) {
-    for (const Field& item : f->items()) {
+  if (const auto f = top.optional_non_null("seeds")) {
+    for (const Field& item : f->one_or_more()) {
       const std::uint64_t v = item.unsigned64();
+      item.check(item.text().size() <= 19, "expected a non-negative integer below 10^19, got " + item.describe());
       item.check(std::find(spec.seeds.begin(), spec.seeds.end(), v) == spec.seeds.end(),
                  "duplicate value " + std::to_string(v));
       spec.seeds.push_back(v);
@@ -519,10 +389,10 @@ SweepSpec load_sweep_spec(const std::string& path) {
     spec.seeds = {1};
   }
 
-  if (const auto f = top.optional("link")) {
+  if (const auto f = top.optional_non_null("link")) {
     f->check_keys({"from", "to"});
     for (const char* end : {"from", "to"}) {
-      const auto e = f->optional(end);
+      const auto e = f->optional_non_null(end);
       if (!e) continue;
       const std::string v = e->text();
       for (std::size_t k = 0; k < spec.scenarios.size(); ++k)
@@ -533,7 +403,7 @@ SweepSpec load_sweep_spec(const std::string& path) {
     }
   }
 
-  if (const auto f = top.optional("max_time")) {
+  if (const auto f = top.optional_non_null("max_time")) {
     const double v = f->number();
     f->check(v > 0.0, "must be > 0, got " + fmt_number(v));
     spec.max_time = v;
@@ -543,12 +413,12 @@ SweepSpec load_sweep_spec(const std::string& path) {
 
 std::string sweep_fault_yaml(const SweepSpec& spec, double loss, std::uint64_t seed) {
   std::ostringstream y;
-  y << "# written by herd sweep " << spec.name << ": Bernoulli loss " << fmt_loss(loss) << " on " << spec.link_from
+  y << "# written by herd sweep " << spec.name << ": Bernoulli loss " << fmt(loss) << " on " << spec.link_from
     << " -> " << spec.link_to << "\n";
   y << "faults:\n";
   y << "  seed: " << seed << "\n";
   if (loss > 0.0)
-    y << "  links:\n    - {from: " << spec.link_from << ", to: " << spec.link_to << ", loss: " << fmt_loss(loss)
+    y << "  links:\n    - {from: " << spec.link_from << ", to: " << spec.link_to << ", loss: " << fmt(loss)
       << "}\n";
   else
     y << "  links: []\n";
@@ -598,7 +468,7 @@ int sweep(const SweepOptions& o) {
           c.qos = qos;
           c.seed = seed;
           c.domain = o.domain_base + static_cast<int>(c.index % static_cast<std::size_t>(domains));
-          c.name = c.scenario_name + "-loss" + fmt_loss(loss) + "-" + qos + "-s" + std::to_string(seed);
+          c.name = c.scenario_name + "-loss" + fmt(loss) + "-" + qos + "-s" + std::to_string(seed);
           c.dir = dir / "runs" / c.name;
           cells.push_back(std::move(c));
         }

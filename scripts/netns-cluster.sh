@@ -22,9 +22,8 @@
 #   --domain N        DDS domain (default: $HERD_DOMAIN, else 0).
 #   --build DIR       build tree holding bin/herd* (default: build).
 #   --deadline-ms MS  run a copy of the scenario (DIR/scenario.yaml) with simulation.deadline_ms
-#                     set to MS. The world's lockstep deadline adapts only under herd's own fault
-#                     plans; with loss made here it stays fixed (1000 ms unless the scenario sets
-#                     one), and with --loss most ticks wait that long: give a short one.
+#                     set to MS (a fixed lockstep deadline). Without it, --loss asks the world to
+#                     adapt its deadline to the round trip (herd-world --adaptive-deadline).
 #
 # Prints the world's summary (time to goal, round trips, loss measured vs set), exits with the
 # world's status (0 goal, 1 not reached, 2 bad input, 3 runtime failure), and removes every
@@ -117,10 +116,11 @@ with open(sys.argv[2], "w") as f:
 EOF
   CHECK2="$("$BIN/herd" check "$OUT/scenario.yaml" 2>&1)" || { echo "$CHECK2" >&2; exit 2; }
   SCENARIO="$OUT/scenario.yaml"
-elif [ "$LOSS_PERMILLE" -gt 0 ] && ! grep -q 'deadline_ms' "$SCENARIO"; then
-  echo "netns-cluster: note: the world's lockstep deadline stays fixed under loss made outside herd" \
-    "(1000 ms: most lossy ticks wait that long); --deadline-ms MS shortens it" >&2
 fi
+# Loss made by nftables is outside herd's fault plans: ask the world to adapt its deadline anyway,
+# or most lossy ticks would wait the fixed second.
+WORLD_EXTRA=()
+[ "$LOSS_PERMILLE" -gt 0 ] && WORLD_EXTRA+=(--adaptive-deadline)
 
 # --- the emulated network -----------------------------------------------------------------------
 NET="${HERD_NETNS_NET:-10.231.0}"   # a /24 that exists only inside these namespaces
@@ -245,7 +245,7 @@ echo "  discovery $DISCOVERY${DS_ADDR:+ ($DS_ADDR)}, qos $QOS, domain $DOMAIN, U
 echo "  world $NET.10, sheepdog $NET.11, sheep N $NET.(20+N); run directory $OUT"
 
 LAUNCH_MS=$(date +%s%3N)
-start w world "$BIN/herd-world" --scenario "$SCENARIO" --out "$OUT" --startup-timeout "$STARTUP_TIMEOUT"
+start w world "$BIN/herd-world" --scenario "$SCENARIO" --out "$OUT" --startup-timeout "$STARTUP_TIMEOUT" "${WORLD_EXTRA[@]}"
 start d sheepdog "$BIN/herd-sheepdog"
 for id in "${SHEEP[@]}"; do start "s$id" "sheep-$id" "$BIN/herd-sheep" --id "$id"; done
 

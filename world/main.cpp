@@ -21,6 +21,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"lockstep", "realtime"}));
   app.add_option("--startup-timeout", options.startup_timeout_s, "seconds to wait for every agent")
       ->capture_default_str();
+  app.add_flag("--adaptive-deadline", options.adaptive_deadline,
+               "adapt the lockstep deadline to the round trip even without a fault plan (loss made "
+               "outside herd); simulation.deadline_ms still wins");
   std::string miss_policy;
   app.add_option("--miss-policy", miss_policy, "lockstep: a missing command is held (hold) or zero (zero)")
       ->check(CLI::IsMember({"hold", "zero"}));

@@ -69,7 +69,8 @@ WorldApp::WorldApp(Scenario scenario, std::string scenario_text, WorldOptions op
       world_(scenario_),
       metrics_(world_),
       recorder_(options_.out_dir, scenario_),
-      deadline_(deadline_params(scenario_.def.simulation, options_.node.faults.has_value())),
+      deadline_(deadline_params(scenario_.def.simulation,
+                                options_.node.faults.has_value() || options_.adaptive_deadline)),
       agent_(agents_),
       in_contact_(agents_, false) {
   scenario_writer_ = &node_.writer<msg::ScenarioAnnouncementPubSubType>(dds::kScenarioTopic, dds::kDurableWriter);
@@ -281,7 +282,7 @@ void WorldApp::collect_lockstep() {
     if (++a.consecutive_misses >= kLostAfterMisses)
       mark_down(id, std::to_string(kLostAfterMisses) + " ticks in a row without a command");
   }
-  if (all && world_.tick() >= kWarmupTicks) tick_rtt_us_.push_back((last - tick_sent_ns_) / 1e3);
+  if (all && last > 0 && world_.tick() >= kWarmupTicks) tick_rtt_us_.push_back((last - tick_sent_ns_) / 1e3);
   for (const Inbox::Arrival& late : inbox_.take_late()) {
     const int id = late.command.agent();
     account(id, late, "late");
@@ -433,7 +434,9 @@ int WorldApp::finish(const std::string& reason, int exit_code, bool reached) {
   s["transport"] = options_.node.faults ? "udp+faults" : (options_.node.udp_only ? "udp" : "shm+udp");
   s["miss_policy"] = to_string(scenario_.def.simulation.miss_policy);
   s["deadline_ms"] = deadline_.deadline_ms();
-  s["deadline"] = scenario_.def.simulation.deadline_ms || !options_.node.faults ? "fixed" : "adaptive";
+  s["deadline"] = scenario_.def.simulation.deadline_ms || !(options_.node.faults || options_.adaptive_deadline)
+                      ? "fixed"
+                      : "adaptive";
   s["sim_time_s"] = world_.t();
   s["wall_time_s"] = wall_s;
   s["real_time_factor"] = wall_s > 0 ? world_.t() / wall_s : 0.0;
@@ -468,7 +471,8 @@ int WorldApp::finish(const std::string& reason, int exit_code, bool reached) {
   spdlog::info("end: {} after {:.2f} s simulated, {:.2f} s wall; outputs in {}", reason, world_.t(), wall_s,
                recorder_.dir());
   // Give the durable end announcement a moment to reach everyone before the participant goes.
-  control_writer_->raw()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
+  // Under message loss the repair can take a few heartbeats.
+  control_writer_->raw()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(3, 0));
   return exit_code;
 }
 

@@ -29,6 +29,8 @@ struct WorldOptions {
   TimeMode mode = TimeMode::Lockstep;
   double startup_timeout_s = 30.0; ///< how long to wait for every agent's hello
   dds::NodeOptions node;           ///< QoS set, transport, fault plan
+  bool adaptive_deadline = false;  ///< adapt the lockstep deadline also without a fault plan
+                                   ///< (loss made outside herd, e.g. by nftables)
 };
 
 class WorldApp {

@@ -3,7 +3,7 @@
 #include "herd/fault_plan.hpp"
 
 #include "herd/scenario.hpp"
-#include "yaml_field.hpp"
+#include "herd/yaml_field.hpp"
 
 #include <algorithm>
 #include <cctype>

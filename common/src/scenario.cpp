@@ -1,7 +1,7 @@
 // Scenario files: strict YAML parsing that names the file and field of every mistake, then the formation/map/plan checks.
 #include "herd/scenario.hpp"
 
-#include "yaml_field.hpp"
+#include "herd/yaml_field.hpp"
 
 #include <yaml-cpp/yaml.h>
 

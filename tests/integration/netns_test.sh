@@ -82,11 +82,11 @@ cluster server 150 "$SCEN" --discovery server --domain 61
 [ "$RC" -eq 0 ] || fail "server: exit status $RC, expected 0 (goal reached)"
 check_summary server 'get("reached_goal") is True' "the goal was not reached"
 
-# open_field, cut to 30 s simulated (3000 ticks: about 15000 commands, plenty for the ratio), with
-# a fixed 10 ms lockstep deadline: the world adapts its deadline only under herd's own fault plans,
-# and with 20 % loss nearly every tick misses a command, so the default 1000 ms would crawl. A
-# command later than the deadline is counted late, not lost: the ratio does not depend on it.
-sed 's/^simulation:.*/simulation: {dt: 0.01, max_time: 30, mode: lockstep, deadline_ms: 10}/' "$SCEN" \
+# open_field, cut to 30 s simulated (3000 ticks: about 15000 commands, plenty for the ratio). The
+# script asks the world for its adaptive deadline when --loss is set, so lossy ticks do not wait
+# the fixed second. A command later than the deadline is counted late, not lost: the ratio does
+# not depend on the deadline.
+sed 's/^simulation:.*/simulation: {dt: 0.01, max_time: 30, mode: lockstep}/' "$SCEN" \
   >"$WORK/open_field_30s.yaml"
 cluster loss 240 "$WORK/open_field_30s.yaml" --loss 0.2 --qos best_effort --domain 62
 case "$RC" in 0|1) ;; *) fail "loss: exit status $RC, expected 0 or 1 (a finished run)" ;; esac

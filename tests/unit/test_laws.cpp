@@ -2,6 +2,8 @@
 // by hand in the comment next to it; none is recomputed with the code under test.
 #include "herd/laws.hpp"
 
+#include "test_support.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,12 +11,8 @@
 namespace herd {
 namespace {
 
-constexpr double kTol = 1e-9;
-
-void expect_vec(const Vec2& got, double x, double y, double tol = kTol) {
-  EXPECT_NEAR(got.x(), x, tol) << "got (" << got.x() << ", " << got.y() << ")";
-  EXPECT_NEAR(got.y(), y, tol) << "got (" << got.x() << ", " << got.y() << ")";
-}
+using test_support::expect_vec;
+using test_support::kTol;
 
 void expect_finite(const Vec2& v) {
   EXPECT_TRUE(std::isfinite(v.x()) && std::isfinite(v.y())) << "(" << v.x() << ", " << v.y() << ")";

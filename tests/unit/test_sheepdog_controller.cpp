@@ -2,6 +2,8 @@
 // advance, goal, restore, and the stall report of section 10.
 #include "herd/sheepdog_controller.hpp"
 
+#include "test_support.hpp"
+
 #include <gtest/gtest.h>
 
 #include <stdexcept>
@@ -9,12 +11,7 @@
 namespace herd {
 namespace {
 
-constexpr double kTol = 1e-9;
-
-void expect_vec(const Vec2& got, double x, double y, double tol = kTol) {
-  EXPECT_NEAR(got.x(), x, tol) << "got (" << got.x() << ", " << got.y() << ")";
-  EXPECT_NEAR(got.y(), y, tol) << "got (" << got.x() << ", " << got.y() << ")";
-}
+using test_support::expect_vec;
 
 // Open 20 x 20 arena, no obstacles.
 GridMap open_map() { return GridMap({0.0, 0.0, 20.0, 20.0}, {}, 1.0); }

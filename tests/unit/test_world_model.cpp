@@ -5,6 +5,8 @@
 #include "herd/scenario.hpp"
 #include "herd/world_model.hpp"
 
+#include "test_support.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -17,12 +19,8 @@
 namespace herd {
 namespace {
 
-constexpr double kTol = 1e-9;
-
-void expect_vec(const Vec2& got, double x, double y, double tol = kTol) {
-  EXPECT_NEAR(got.x(), x, tol) << "got (" << got.x() << ", " << got.y() << ")";
-  EXPECT_NEAR(got.y(), y, tol) << "got (" << got.x() << ", " << got.y() << ")";
-}
+using test_support::expect_vec;
+using test_support::kTol;
 
 std::string scenario_path(const std::string& name) {
   return std::string(HERD_SOURCE_DIR) + "/scenarios/" + name + ".yaml";

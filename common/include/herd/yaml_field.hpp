@@ -1,5 +1,5 @@
-// Internal to herd_core: the strict YAML helpers shared by the scenario loader (scenario.cpp) and
-// the fault-plan loader (fault_plan.cpp). Not installed, not part of the public API.
+// The shared helper for strict YAML files (scenarios, fault plans, sweep specs): failures read "FILE: FIELD: problem".
+// Used by the scenario loader (scenario.cpp), the fault-plan loader (fault_plan.cpp) and `herd sweep` (herd/sweep.cpp).
 #pragma once
 
 #include "herd/fault_plan.hpp"
@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdint>
 #include <initializer_list>
+#include <iomanip>
 #include <limits>
 #include <optional>
 #include <sstream>
@@ -26,11 +27,15 @@ namespace herd::yaml_field {
 // are not refused for floating-point noise, metres.
 constexpr double kTol = 1e-9;
 
-inline std::string fmt(double x) {
+// x with `digits` significant digits.
+inline std::string fmt(double x, int digits) {
   std::ostringstream s;
-  s << x;
+  s << std::setprecision(digits) << x;
   return s.str();
 }
+
+// x with the stream's default 6 significant digits.
+inline std::string fmt(double x) { return fmt(x, 6); }
 
 inline std::string fmt(const Vec2& p) { return "(" + fmt(p.x()) + ", " + fmt(p.y()) + ")"; }
 
@@ -119,11 +124,32 @@ class Field {
     return *f;
   }
 
+  // Like optional() and require(), but a key given with no value (`key:` or `key: ~`) counts as absent.
+  std::optional<Field> optional_non_null(const char* key) const {
+    std::optional<Field> f = optional(key);
+    if (f && f->node_.IsNull()) return std::nullopt;
+    return f;
+  }
+
+  Field require_non_null(const char* key) const {
+    std::optional<Field> f = optional_non_null(key);
+    if (!f) child(key).fail("missing required field");
+    return *f;
+  }
+
   std::vector<Field> items() const {
     check(node_.IsSequence(), "expected a list, got " + describe());
     std::vector<Field> out;
     for (std::size_t i = 0; i < node_.size(); ++i)
       out.emplace_back(node_[i], path_ + "[" + std::to_string(i) + "]", *file_);
+    return out;
+  }
+
+  // A non-empty list; a single scalar counts as a list of one (the scalar itself, same path).
+  std::vector<Field> one_or_more() const {
+    if (node_.IsScalar()) return {*this};
+    std::vector<Field> out = items();
+    check(!out.empty(), "expected at least one value, got an empty list");
     return out;
   }
 
