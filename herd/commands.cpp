@@ -177,7 +177,7 @@ int run(const RunOptions& o) {
   if (!o.qos.empty()) shared.insert(shared.end(), {"--qos", o.qos});
   if (o.udp) shared.push_back("--udp");
   if (plan) {
-    const fs::path file = dir / "faults.yaml";
+    const fs::path file = dir / "fault_plan.yaml";  // the plan in force; never the input file itself
     std::ofstream(file) << to_yaml(*plan);
     shared.insert(shared.end(), {"--faults", file.string()});
   }

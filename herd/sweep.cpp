@@ -534,7 +534,10 @@ int sweep(const SweepOptions& o) {
       try {
         sup.start({c.name,
                    {herd_exe, "run", c.scenario, "--out", c.dir.string(), "--domain", std::to_string(c.domain), "--qos",
-                    c.qos, "--faults", faults.string(), "--no-plot", "--log-level", "warn", "--agent-log-level", "warn"},
+                    c.qos, "--faults", faults.string(), "--no-plot", "--log-level", "warn", "--agent-log-level", "warn",
+                    // Discovery and hellos cross the same lossy links: at 50 % loss they can take
+                    // longer than herd run's default 30 s.
+                    "--startup-timeout", "120"},
                    (c.dir / "herd.log").string()});
       } catch (const std::exception& ex) {
         out.problem = std::string("could not start herd run: ") + ex.what();
