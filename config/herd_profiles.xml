@@ -100,7 +100,7 @@
         <durability><kind>VOLATILE</kind></durability>
         <liveliness>
           <kind>AUTOMATIC</kind>
-          <lease_duration><sec>1</sec></lease_duration>
+          <lease_duration><sec>0</sec><nanosec>750000000</nanosec></lease_duration>
           <announcement_period><sec>0</sec><nanosec>250000000</nanosec></announcement_period>
         </liveliness>
       </qos>
@@ -117,7 +117,7 @@
         <durability><kind>VOLATILE</kind></durability>
         <liveliness>
           <kind>AUTOMATIC</kind>
-          <lease_duration><sec>1</sec></lease_duration>
+          <lease_duration><sec>0</sec><nanosec>750000000</nanosec></lease_duration>
         </liveliness>
       </qos>
       <times>
@@ -131,7 +131,7 @@
         <durability><kind>VOLATILE</kind></durability>
         <liveliness>
           <kind>AUTOMATIC</kind>
-          <lease_duration><sec>1</sec></lease_duration>
+          <lease_duration><sec>0</sec><nanosec>750000000</nanosec></lease_duration>
           <announcement_period><sec>0</sec><nanosec>250000000</nanosec></announcement_period>
         </liveliness>
       </qos>
@@ -148,7 +148,7 @@
         <durability><kind>VOLATILE</kind></durability>
         <liveliness>
           <kind>AUTOMATIC</kind>
-          <lease_duration><sec>1</sec></lease_duration>
+          <lease_duration><sec>0</sec><nanosec>750000000</nanosec></lease_duration>
         </liveliness>
       </qos>
       <times>
@@ -164,7 +164,7 @@
         <durability><kind>VOLATILE</kind></durability>
         <liveliness>
           <kind>AUTOMATIC</kind>
-          <lease_duration><sec>1</sec></lease_duration>
+          <lease_duration><sec>0</sec><nanosec>750000000</nanosec></lease_duration>
           <announcement_period><sec>0</sec><nanosec>250000000</nanosec></announcement_period>
         </liveliness>
       </qos>
@@ -176,7 +176,7 @@
         <durability><kind>VOLATILE</kind></durability>
         <liveliness>
           <kind>AUTOMATIC</kind>
-          <lease_duration><sec>1</sec></lease_duration>
+          <lease_duration><sec>0</sec><nanosec>750000000</nanosec></lease_duration>
         </liveliness>
       </qos>
     </data_reader>
@@ -187,7 +187,7 @@
         <durability><kind>VOLATILE</kind></durability>
         <liveliness>
           <kind>AUTOMATIC</kind>
-          <lease_duration><sec>1</sec></lease_duration>
+          <lease_duration><sec>0</sec><nanosec>750000000</nanosec></lease_duration>
           <announcement_period><sec>0</sec><nanosec>250000000</nanosec></announcement_period>
         </liveliness>
       </qos>
@@ -199,7 +199,7 @@
         <durability><kind>VOLATILE</kind></durability>
         <liveliness>
           <kind>AUTOMATIC</kind>
-          <lease_duration><sec>1</sec></lease_duration>
+          <lease_duration><sec>0</sec><nanosec>750000000</nanosec></lease_duration>
         </liveliness>
       </qos>
     </data_reader>

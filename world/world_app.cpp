@@ -86,7 +86,7 @@ WorldApp::WorldApp(Scenario scenario, std::string scenario_text, WorldOptions op
         });
     reader.on_liveliness = [this, id](int alive) {
       std::lock_guard<std::mutex> lock(notices_mutex_);
-      liveliness_notes_.push_back(std::string(alive == 0 ? "lost" : "alive") + ":" + std::to_string(id));
+      liveliness_notes_.push_back({id, alive > 0});
     };
   }
   node_.reader<msg::CommandPubSubType>(dds::kHelloTopic, dds::kNoticeReader,
@@ -218,21 +218,16 @@ void WorldApp::mark_up(int id, const std::string& why) {
 }
 
 void WorldApp::handle_notices() {
-  std::deque<std::string> notes;
+  std::deque<LivelinessNote> notes;
   std::deque<msg::FaultNotice> faults;
   {
     std::lock_guard<std::mutex> lock(notices_mutex_);
     notes.swap(liveliness_notes_);
     faults.swap(fault_notices_);
   }
-  for (const std::string& n : notes) {
-    const auto colon = n.find(':');
-    const int id = std::stoi(n.substr(colon + 1));
-    if (n.compare(0, colon, "lost") == 0) {
-      recorder_.event(world_.t(), "liveliness: " + dds::agent_name(id) + " lost");
-      mark_down(id, "DDS liveliness lost");
-    } else
-      recorder_.event(world_.t(), "liveliness: " + dds::agent_name(id) + " is alive");
+  for (const LivelinessNote& n : notes) {
+    recorder_.event(world_.t(), "liveliness: " + dds::agent_name(n.agent) + (n.alive ? " is alive" : " lost"));
+    if (!n.alive) mark_down(n.agent, "DDS liveliness lost");
   }
   for (const msg::FaultNotice& f : faults) {
     recorder_.event(world_.t(), "fault injected at t=" + std::to_string(f.t()) + ": " + f.kind() + " " + f.process());

@@ -98,7 +98,11 @@ class WorldApp {
   std::vector<FaultWindow> windows_;
 
   std::mutex notices_mutex_;         // filled on DDS threads, drained by the tick loop
-  std::deque<std::string> liveliness_notes_;
+  struct LivelinessNote {
+    int agent;
+    bool alive;
+  };
+  std::deque<LivelinessNote> liveliness_notes_;
   std::deque<msg::FaultNotice> fault_notices_;
 
   std::int64_t tick_sent_ns_ = 0;

@@ -5,8 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include <signal.h>
+
+#include <chrono>
 #include <filesystem>
 #include <sstream>
+#include <thread>
 
 namespace herd::test {
 namespace {
@@ -120,6 +124,46 @@ TEST(Faults, CrashedAgentsRestartTheSheepdogResumesAndAPartitionHeals) {
   EXPECT_TRUE(s["reached_goal"].get<bool>());
   for (const char* name : {"herd-world", "herd-sheep", "herd-sheepdog"})
     EXPECT_TRUE(find_processes({name, "57"}).empty()) << name << " left behind";
+}
+
+
+// Without a supervisor to tell it, the world notices a killed agent through DDS liveliness alone,
+// keeps simulating, and takes the agent back when a new process for it says hello.
+TEST(Faults, WorldNoticesALostAgentThroughLivelinessAndTakesItBack) {
+  const std::string dir = fresh_dir("liveliness");
+  const std::string d = "49";
+  const std::string plan = loss_plan(dir, 0.0);  // UDP: a killed process leaves no shared memory behind
+  auto agent = [&](const std::string& name, std::vector<std::string> argv) {
+    argv.insert(argv.end(), {"--domain", d, "--faults", plan});
+    return spawn(argv, dir + "/" + name + ".log");
+  };
+  const pid_t world = spawn({bin("herd-world"), "--scenario", source("scenarios/open_field.yaml"), "--out", dir + "/run",
+                             "--mode", "realtime", "--domain", d, "--faults", plan},
+                            dir + "/world.log");
+  std::vector<pid_t> others{agent("sheepdog", {bin("herd-sheepdog")})};
+  for (const char* id : {"1", "3", "4"}) others.push_back(agent(std::string("sheep-") + id, {bin("herd-sheep"), "--id", id}));
+  pid_t victim = agent("sheep-2", {bin("herd-sheep"), "--id", "2"});
+  const std::string events = dir + "/run/events.log";
+  auto wait_for_line = [&](const std::string& line, int seconds) {
+    for (int i = 0; i < seconds * 10; ++i) {
+      if (read_file(events).find(line) != std::string::npos) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    return false;
+  };
+  ASSERT_TRUE(wait_for_line("all agents present", 30)) << read_file(dir + "/world.log");
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  kill(victim, SIGKILL);
+  wait_for(victim, 5);
+  EXPECT_TRUE(wait_for_line("liveliness: sheep-2 lost", 10)) << read_file(events);
+  EXPECT_TRUE(wait_for_line("agent lost: sheep-2", 1)) << read_file(events);
+  victim = agent("sheep-2-again", {bin("herd-sheep"), "--id", "2"});
+  EXPECT_TRUE(wait_for_line("agent back: sheep-2", 20)) << read_file(events);
+  kill(world, SIGTERM);
+  wait_for(world, 15);
+  for (pid_t p : others) wait_for(p, 15);
+  wait_for(victim, 15);
+  EXPECT_TRUE(find_processes({"herd-sheep", d}).empty());
 }
 
 struct BadPlan {
