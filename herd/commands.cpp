@@ -2,6 +2,7 @@
 #include "commands.hpp"
 
 #include "fault_scheduler.hpp"
+#include "paths.hpp"
 #include "supervisor.hpp"
 
 #include "herd/dds/process.hpp"
@@ -28,7 +29,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path exe_dir() { return fs::read_symlink("/proc/self/exe").parent_path(); }
 
 std::optional<Scenario> load_or_report(const std::string& path) {
   try {
@@ -39,12 +39,6 @@ std::optional<Scenario> load_or_report(const std::string& path) {
   }
 }
 
-std::string default_out_dir(const std::string& name) {
-  char stamp[32];
-  const std::time_t now = std::time(nullptr);
-  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
-  return (fs::path("runs") / (name + "-" + stamp)).string();
-}
 
 int world_exit_code(int wait_status) {
   if (WIFEXITED(wait_status)) return WEXITSTATUS(wait_status);
@@ -92,7 +86,7 @@ void print_summary(const nlohmann::json& s, const fs::path& dir) {
 }
 
 void draw_plot(const fs::path& dir) {
-  const fs::path script = exe_dir().parent_path() / "share" / "herd" / "plot_run.py";
+  const fs::path script = share_file("plot_run.py");
   const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
   const std::string cmd = python + " '" + script.string() + "' '" + dir.string() + "'";
   if (std::system(cmd.c_str()) != 0) spdlog::warn("the plot could not be drawn ({})", cmd);

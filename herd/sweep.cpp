@@ -1,6 +1,7 @@
 // `herd sweep SPEC.yaml --out DIR`: one `herd run` per cell of scenario x loss x QoS x seed.
 #include "sweep.hpp"
 
+#include "paths.hpp"
 #include "supervisor.hpp"
 
 #include "herd/dds/process.hpp"
@@ -33,7 +34,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-fs::path exe_dir() { return fs::read_symlink("/proc/self/exe").parent_path(); }
 
 // ------------------------------------------------------------------------------------------------
 // The spec file, read as strictly as the scenario loader reads a scenario.
@@ -288,12 +288,6 @@ class Progress {
   Clock::time_point last_draw_{};
 };
 
-std::string default_out_dir(const std::string& name) {
-  char stamp[32];
-  const std::time_t now = std::time(nullptr);
-  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
-  return (fs::path("runs") / (name + "-" + stamp)).string();
-}
 
 int exit_code_of(int wait_status) {
   if (WIFEXITED(wait_status)) return WEXITSTATUS(wait_status);
@@ -600,7 +594,7 @@ int sweep(const SweepOptions& o) {
     return kExitRuntime;
   }
 
-  const fs::path script = exe_dir().parent_path() / "share" / "herd" / "plot_sweep.py";
+  const fs::path script = share_file("plot_sweep.py");
   std::vector<std::string> plot_cmd{"/usr/bin/python3", script.string(), dir.string()};
   if (!fs::exists(plot_cmd[0])) plot_cmd = {"/usr/bin/env", "python3", script.string(), dir.string()};
   if (!fs::exists(script) || !run_plot(plot_cmd))
