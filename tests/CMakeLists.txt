@@ -11,6 +11,7 @@ add_executable(herd_unit_tests
   unit/test_scenario.cpp
   unit/test_fault_plan.cpp
   unit/test_loss_model.cpp
+  unit/test_deadline.cpp
 )
 target_link_libraries(herd_unit_tests PRIVATE herd_core GTest::gmock GTest::gtest_main)
 target_compile_definitions(herd_unit_tests PRIVATE

@@ -328,6 +328,7 @@ int WorldApp::run() {
   if (!wait_for_agents())
     return finish(stop_requested() ? "stopped" : "startup timeout", kExitRuntime, false);
   recorder_.event(0.0, "all agents present; tick 0");
+  ticking_ns_ = now_ns();
   spdlog::info("all {} agents present, running in {} mode", agents_, to_string(options_.mode));
   last_progress_ns_ = now_ns();
 
@@ -387,6 +388,7 @@ nlohmann::json WorldApp::link_summary() const {
 
 int WorldApp::finish(const std::string& reason, int exit_code, bool reached) {
   const double wall_s = (now_ns() - started_ns_) / 1e9;
+  const double ticking_s = ticking_ns_ ? (now_ns() - ticking_ns_) / 1e9 : 0.0;
   if (world_.tick() > 0) report_progress(true);
   handle_notices();
   settle_pending(true);
@@ -434,7 +436,8 @@ int WorldApp::finish(const std::string& reason, int exit_code, bool reached) {
                       : "adaptive";
   s["sim_time_s"] = world_.t();
   s["wall_time_s"] = wall_s;
-  s["real_time_factor"] = wall_s > 0 ? world_.t() / wall_s : 0.0;
+  s["startup_s"] = ticking_ns_ ? (ticking_ns_ - started_ns_) / 1e9 : wall_s;
+  s["real_time_factor"] = ticking_s > 0 ? world_.t() / ticking_s : 0.0;  // simulated s per wall s of ticking
   s["ticks"] = world_.tick();
   s["dt"] = scenario_.def.simulation.dt;
   s["path_length_m"] = scenario_.plan.path_length_m;

@@ -107,6 +107,7 @@ class WorldApp {
 
   std::int64_t tick_sent_ns_ = 0;
   std::int64_t started_ns_ = 0;
+  std::int64_t ticking_ns_ = 0;  // when tick 0 began: the real-time factor leaves discovery out
   std::int64_t last_progress_ns_ = 0;
   std::int64_t last_announce_ns_ = 0;
   std::uint64_t last_progress_tick_ = 0;
