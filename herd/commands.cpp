@@ -149,14 +149,11 @@ int run(const RunOptions& o) {
   try {
     const auto names = process_names(static_cast<int>(scenario->formation.ids.size()));
     if (!o.faults.empty()) {
-      std::ifstream in(o.faults);
-      if (!in) throw ScenarioError(o.faults, "(file)", "cannot read the fault plan");
-      std::ostringstream text;
-      text << in.rdbuf();
-      plan = parse_fault_file(text.str(), o.faults, names);
+      plan = load_fault_file(o.faults, names);
     } else if (!scenario->def.faults.empty()) {
       plan = scenario->def.faults;
     }
+    // The supervisor cuts processes off on the world's clock, which a cut-off world stops sending.
     if (plan)
       for (const PartitionFault& p : plan->partitions)
         for (const std::string& name : p.processes)

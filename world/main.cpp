@@ -6,8 +6,6 @@
 
 #include <spdlog/spdlog.h>
 
-#include <fstream>
-#include <sstream>
 
 int main(int argc, char** argv) {
   using namespace herd;
@@ -43,18 +41,12 @@ int main(int argc, char** argv) {
   std::optional<Scenario> scenario;
   std::string text;
   try {
-    ScenarioDef def = load_scenario_file(scenario_path);
-    std::ifstream in(scenario_path);
-    std::ostringstream buf;
-    buf << in.rdbuf();
-    text = buf.str();
-    scenario.emplace(build_scenario(std::move(def)));
-    options.node = resolve_node_options(common, "world");
-    const auto names = process_names(static_cast<int>(scenario->formation.ids.size()));
-    if (options.node.faults) {
-      // The file wins over the scenario's section; its names must exist in this scenario.
-      options.node.faults = parse_fault_file(to_yaml(*options.node.faults), common.faults, names);
-    } else if (!scenario->def.faults.empty()) {
+    text = read_text_file(scenario_path);
+    scenario.emplace(build_scenario(parse_scenario(text, scenario_path)));
+    // A fault plan file wins over the scenario's section; its names must exist in this scenario.
+    options.node = resolve_node_options(common, "world",
+                                        process_names(static_cast<int>(scenario->formation.ids.size())));
+    if (!options.node.faults && !scenario->def.faults.empty()) {
       options.node.faults = scenario->def.faults;
     }
   } catch (const ScenarioError& e) {

@@ -199,7 +199,7 @@ ScenarioDef parse_scenario(const std::string& yaml_text, const std::string& sour
   return def;
 }
 
-ScenarioDef load_scenario_file(const std::string& path) {
+std::string read_text_file(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     throw ScenarioError(path, "(file)", std::filesystem::exists(path, ec) ? "not a regular file" : "no such file");
@@ -207,7 +207,13 @@ ScenarioDef load_scenario_file(const std::string& path) {
   std::ostringstream text;
   text << in.rdbuf();
   if (!in) throw ScenarioError(path, "(file)", "cannot read the file");
-  return parse_scenario(text.str(), path);
+  return text.str();
+}
+
+ScenarioDef load_scenario_file(const std::string& path) { return parse_scenario(read_text_file(path), path); }
+
+FaultPlan load_fault_file(const std::string& path, const std::vector<std::string>& processes) {
+  return parse_fault_file(read_text_file(path), path, processes);
 }
 
 Scenario build_scenario(ScenarioDef def) {

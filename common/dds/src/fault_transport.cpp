@@ -3,6 +3,7 @@
 // off in both directions. Faults act below DDS, so the middleware reacts for real.
 #include "herd/dds/fault_transport.hpp"
 
+#include "herd/dds/process.hpp"
 #include "herd/loss_model.hpp"
 
 #include <fastdds/rtps/transport/ChainingTransport.h>
@@ -233,13 +234,7 @@ class FaultTransport : public fdrtps::ChainingTransport {
 
 }  // namespace
 
-void install_partition_signals() {
-  struct sigaction sa {};
-  sa.sa_handler = on_partition_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGUSR1, &sa, nullptr);
-  sigaction(SIGUSR2, &sa, nullptr);
-}
+void install_partition_signals() { handle_signals({SIGUSR1, SIGUSR2}, on_partition_signal); }
 
 bool partitioned() { return g_partitioned.load(); }
 

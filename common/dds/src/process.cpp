@@ -11,8 +11,6 @@
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 namespace herd {
@@ -31,7 +29,8 @@ void add_common_options(CLI::App& app, CommonOptions& options) {
                  "fault plan file: message faults act in this process's transport (also: HERD_FAULTS)");
 }
 
-dds::NodeOptions resolve_node_options(const CommonOptions& options, const std::string& process) {
+dds::NodeOptions resolve_node_options(const CommonOptions& options, const std::string& process,
+                                      const std::vector<std::string>& processes) {
   dds::NodeOptions n;
   const char* qos = std::getenv("HERD_QOS");
   n.qos = !options.qos.empty() ? options.qos : (qos && *qos ? qos : "reliable");
@@ -39,15 +38,9 @@ dds::NodeOptions resolve_node_options(const CommonOptions& options, const std::s
   n.udp_only = options.udp || (transport && std::string(transport) == "udp");
   const char* env_faults = std::getenv("HERD_FAULTS");
   const std::string file = !options.faults.empty() ? options.faults : (env_faults ? env_faults : "");
-  if (!file.empty()) {
-    std::ifstream in(file);
-    if (!in) throw ScenarioError(file, "(file)", "cannot read the fault plan");
-    std::ostringstream text;
-    text << in.rdbuf();
-    // The process names are checked against the scenario by whoever wrote the plan (herd run,
-    // herd-world); an agent accepts any sheep number here.
-    n.faults = parse_fault_file(text.str(), file, process_names(999));
-  }
+  // An agent does not know the scenario yet: it accepts any sheep number, and the world and
+  // herd run check the names against the scenario.
+  if (!file.empty()) n.faults = load_fault_file(file, processes.empty() ? process_names(999) : processes);
   n.process = process;
   return n;
 }
@@ -79,13 +72,14 @@ std::atomic<bool> g_stop{false};
 extern "C" void on_stop_signal(int) { g_stop = true; }
 }  // namespace
 
-void install_stop_signals() {
+void handle_signals(std::initializer_list<int> signals, void (*handler)(int)) {
   struct sigaction sa {};
-  sa.sa_handler = on_stop_signal;
+  sa.sa_handler = handler;
   sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
+  for (int s : signals) sigaction(s, &sa, nullptr);
 }
+
+void install_stop_signals() { handle_signals({SIGINT, SIGTERM}, on_stop_signal); }
 
 bool stop_requested() { return g_stop.load(); }
 

@@ -76,8 +76,14 @@ class ScenarioError : public std::runtime_error {
 /// obstacles, duplicate sheep ids, edges to unknown ids, dt <= 0 ... throw ScenarioError.
 ScenarioDef parse_scenario(const std::string& yaml_text, const std::string& source);
 
+/// The whole text of a file; an unreadable one throws ScenarioError with field "(file)".
+std::string read_text_file(const std::string& path);
+
 /// Reads and parses a file; an unreadable file throws ScenarioError with field "(file)".
 ScenarioDef load_scenario_file(const std::string& path);
+
+/// read_text_file + parse_fault_file.
+FaultPlan load_fault_file(const std::string& path, const std::vector<std::string>& processes);
 
 /// A validated scenario: the formation, the map and the sheepdog's plan.
 struct Scenario {

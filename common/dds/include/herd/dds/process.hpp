@@ -4,6 +4,8 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdint>
+#include <initializer_list>
+#include <vector>
 #include <optional>
 #include <string>
 
@@ -35,13 +37,17 @@ namespace dds {
 struct NodeOptions;
 }
 
-/// The participant the options (and environment) ask for: QoS set, UDP only, fault plan.
-/// Throws ScenarioError for a bad fault plan file.
-dds::NodeOptions resolve_node_options(const CommonOptions& options, const std::string& process);
+/// The participant the options (and environment) ask for: QoS set, UDP only, fault plan, whose
+/// process names must be among `processes` (empty: any). Throws ScenarioError for a bad plan.
+dds::NodeOptions resolve_node_options(const CommonOptions& options, const std::string& process,
+                                      const std::vector<std::string>& processes = {});
 
 /// spdlog's default logger named after the process, at the given level ("trace".."off").
 /// Throws std::invalid_argument for an unknown level.
 void setup_logging(const std::string& process, const std::string& level);
+
+/// Routes each of `signals` to `handler` (sigaction, no flags).
+void handle_signals(std::initializer_list<int> signals, void (*handler)(int));
 
 /// SIGINT and SIGTERM set a flag instead of killing the process.
 void install_stop_signals();
