@@ -21,6 +21,7 @@ add_library(herd_core STATIC
   src/checkpoint.cpp
   src/formation_builder.cpp
   src/generator.cpp
+  src/file_io.cpp
 )
 target_include_directories(herd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(herd_core PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json)

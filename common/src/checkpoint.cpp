@@ -1,6 +1,8 @@
 // A world checkpoint as JSON: written through a temporary file and a rename, read back strictly.
 #include "herd/checkpoint.hpp"
 
+#include "herd/file_io.hpp"
+
 #include "herd/scenario.hpp"
 
 #include <algorithm>
@@ -274,15 +276,7 @@ Checkpoint checkpoint_from_json(const json& j, const std::string& source, int ag
 }
 
 void write_checkpoint(const std::string& path, const Checkpoint& c) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << to_json(c).dump() << '\n';
-    if (!out) throw std::runtime_error("cannot write " + tmp);
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) throw std::runtime_error("cannot rename " + tmp + " to " + path + ": " + ec.message());
+  write_file_atomic(path, to_json(c).dump() + '\n');
 }
 
 Checkpoint read_checkpoint(const std::string& path, int agents) {

@@ -1,6 +1,7 @@
 // The files of a run directory: plan.json, trajectory.csv, events.log, summary.json.
 #pragma once
 
+#include "herd/file_io.hpp"
 #include "herd/metrics.hpp"
 #include "herd/sheepdog_controller.hpp"
 #include "herd/world_model.hpp"
@@ -20,7 +21,7 @@ nlohmann::json outcome_figures(const Scenario& scenario, const WorldModel& world
 class RunRecorder {
  public:
   /// Creates `dir` (and parents), writes plan.json, opens trajectory.csv and events.log.
-  /// Throws std::runtime_error naming the path when a file cannot be written.
+  /// Every write below throws WriteError (herd/file_io.hpp) naming the file when it fails.
   RunRecorder(const std::string& dir, const Scenario& scenario);
   /// How far trajectory.csv and latency.csv reach, in bytes and rows (for a checkpoint).
   struct Offsets {
@@ -30,7 +31,6 @@ class RunRecorder {
   /// to `at` (what was written after it is computed again), events.log and plan.json kept.
   /// Throws ScenarioError naming the file when one is missing or shorter than `at`.
   RunRecorder(const std::string& dir, const Offsets& at);
-  ~RunRecorder();
   RunRecorder(const RunRecorder&) = delete;
   RunRecorder& operator=(const RunRecorder&) = delete;
 
@@ -45,6 +45,8 @@ class RunRecorder {
   /// summary.json, written to a temporary file and renamed so it is never half there.
   void summary(const nlohmann::json& summary);
   void flush();
+  /// Flushes and closes every file: the last chance to learn that a write failed.
+  void close();
   /// Flushes trajectory.csv and latency.csv and returns where they end.
   Offsets offsets();
   /// After a resume: the complete rows cut from trajectory.csv, and the t of the last of them
@@ -56,9 +58,7 @@ class RunRecorder {
 
  private:
   std::string dir_;
-  std::FILE* trajectory_ = nullptr;
-  std::FILE* events_ = nullptr;
-  std::FILE* latency_ = nullptr;
+  CheckedFile trajectory_, events_, latency_;
   std::uint64_t rows_ = 0;
   std::uint64_t rows_cut_ = 0;
   double cut_until_t_ = -1.0;
