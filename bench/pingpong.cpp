@@ -39,7 +39,7 @@ namespace hdds = herd::dds;
 
 const std::string kPingTopic = "bench/ping";
 const std::string kPongTopic = "bench/pong";
-/// Command.tick of "done, pong may leave" (kHelloTick = ~0ULL is the project's hello).
+/// Command.tick of "done, pong may leave".
 constexpr std::uint64_t kDoneTick = ~0ULL - 1;
 
 struct Options {

@@ -22,6 +22,9 @@ add_library(herd_core STATIC
   src/formation_builder.cpp
   src/generator.cpp
   src/file_io.cpp
+  src/tick_engine.cpp
+  src/run_summary.cpp
+  src/command_ledger.cpp
 )
 target_include_directories(herd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(herd_core PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json)

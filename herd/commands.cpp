@@ -283,9 +283,9 @@ int run(const RunOptions& options) {
   }
   const auto scenario = load_or_report(o.scenario);
   if (!scenario) return kExitBadInput;
-  if (resume && resume->agents.size() != scenario->formation.ids.size() + 1) {
+  if (resume && resume->ledger.agents.size() != scenario->formation.ids.size() + 1) {
     std::fprintf(stderr, "error: %s: positions: %zu bodies where %s has %zu\n", checkpoint_path(o.out_dir).c_str(),
-                 resume->agents.size(), o.scenario.c_str(), scenario->formation.ids.size() + 1);
+                 resume->ledger.agents.size(), o.scenario.c_str(), scenario->formation.ids.size() + 1);
     return kExitBadInput;
   }
   const bool secure = o.secure || !o.keys.empty();

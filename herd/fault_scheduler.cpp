@@ -2,6 +2,7 @@
 // processes and cuts them off (partitions), and tells the world what it did.
 #include "fault_scheduler.hpp"
 
+#include "herd/dds/convert.hpp"
 #include "herd/dds/process.hpp"
 #include "herd/dds/topics.hpp"
 
@@ -49,7 +50,7 @@ void FaultScheduler::notify(const Action& a) {
   msg::FaultNotice n;
   n.run_id(run_id_);
   n.process(a.process);
-  n.kind(a.kind);
+  n.kind(dds::fault_kind(a.kind));
   n.t(t_.load());
   notices_->write(n);
 }

@@ -41,7 +41,7 @@ int main(int argc, char** argv) {
     for (const Vec2& w : dog.config().waypoints) status.waypoints().push_back(herd::dds::to_msg(w));
     auto publish_status = [&](std::uint64_t tick, const std::string& event) {
       status.tick(tick);
-      status.phase(static_cast<std::uint8_t>(dog.phase()));
+      status.phase(herd::dds::to_msg(dog.phase()));
       status.waypoint(static_cast<std::uint32_t>(dog.waypoint()));
       status.event(event);
       status_writer.write(status);
@@ -56,7 +56,7 @@ int main(int argc, char** argv) {
       // phase and waypoint are those of a later tick.
       if (!resumed || obs.tick() <= last_tick) {
         resumed = true;
-        dog.restore(static_cast<Phase>(obs.resume_phase()), obs.resume_waypoint());
+        dog.restore(herd::dds::from_msg(obs.resume_phase()), obs.resume_waypoint());
         if (obs.tick() > 0)
           spdlog::info("resumed at t={:.2f}: {} towards waypoint {}", obs.t(), to_string(dog.phase()), dog.waypoint());
         publish_status(obs.tick(), "resumed");
@@ -64,7 +64,7 @@ int main(int argc, char** argv) {
       last_tick = obs.tick();
       const SheepdogStep step = dog.step(herd::dds::from_msg(obs.self()), herd::dds::from_msg(obs.c_F()), obs.t());
       cmd.velocity(herd::dds::to_msg(step.v));
-      cmd.phase(static_cast<std::uint8_t>(step.phase));
+      cmd.phase(herd::dds::to_msg(step.phase));
       cmd.waypoint(static_cast<std::uint32_t>(step.waypoint));
       for (const std::string& e : step.events) {
         spdlog::info("t={:.2f} {}", obs.t(), e);

@@ -16,6 +16,7 @@ add_executable(herd_unit_tests
   unit/test_run_files.cpp
   unit/test_checkpoint.cpp
   unit/test_generator.cpp
+  unit/test_tick_engine.cpp
 )
 target_link_libraries(herd_unit_tests PRIVATE herd_core GTest::gmock GTest::gtest_main)
 # topics.hpp spells the topic names; it is header-only and includes no DDS header.
@@ -36,4 +37,11 @@ if(HERD_WITH_DDS)
                    ${CMAKE_BINARY_DIR}/test-runs/generate)
   set_tests_properties(generate_cli PROPERTIES LABELS cli TIMEOUT 120)
   add_subdirectory(containers)
+endif()
+
+if(HERD_WITH_DDS)
+  # The world process's parts on their own (no DDS traffic).
+  add_executable(herd_world_tests world/test_world_parts.cpp)
+  target_link_libraries(herd_world_tests PRIVATE herd_world GTest::gtest_main)
+  gtest_discover_tests(herd_world_tests DISCOVERY_TIMEOUT 30 PROPERTIES LABELS unit)
 endif()

@@ -14,11 +14,6 @@ void Inbox::deliver(const msg::Command& command) {
   const int id = command.agent();
   std::lock_guard<std::mutex> lock(mutex_);
   if (id < 0 || id >= static_cast<int>(slot_.size())) return;
-  if (command.tick() == dds::kHelloTick) {
-    hello_[id] = true;
-    cv_.notify_all();
-    return;
-  }
   counts_[id].commands.received(command.seq());
   counts_[id].observations.report(command.observations_received(), command.observations_lost());
   newest_[id] = Arrival{command, now};
@@ -78,6 +73,12 @@ std::vector<std::optional<Inbox::Arrival>> Inbox::take_newest() {
 std::vector<Inbox::LinkCounts> Inbox::link_counts() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return counts_;
+}
+
+void Inbox::hello(int agent) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (agent < 0 || agent >= static_cast<int>(hello_.size())) return;
+  hello_[agent] = true;
 }
 
 std::vector<bool> Inbox::take_hellos() {

@@ -25,6 +25,8 @@ class Inbox {
 
   /// Called on a DDS thread for every command.
   void deliver(const msg::Command& command);
+  /// Called on a DDS thread for every hello of this run (herd/hello).
+  void hello(int agent);
 
   /// Lockstep: accept commands tagged `tick` from the agents marked in `waiting` and forget the
   /// earlier ones; wait_all returns once all of those arrived or the deadline passed.

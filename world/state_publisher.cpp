@@ -38,7 +38,7 @@ void StatePublisher::send(const WorldModel& world, Phase phase, std::size_t wayp
   sample_.real_time_factor(wall_s > 0 ? world.t() / wall_s : 0.0);
   for (auto& b : sample_.bodies()) b.position(dds::to_msg(world.position(b.id())));
   sample_.c_F(dds::to_msg(world.c_F()));
-  sample_.phase(static_cast<std::uint8_t>(phase));
+  sample_.phase(dds::to_msg(phase));
   sample_.waypoint(static_cast<std::uint32_t>(waypoint));
   sample_.distortion(distortion);
   writer_->write(sample_);

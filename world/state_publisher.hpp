@@ -2,6 +2,7 @@
 // samples per second of wall time, so that a viewer never slows a lockstep run.
 #pragma once
 
+#include "herd/dds/convert.hpp"
 #include "herd/dds/node.hpp"
 #include "herd/sheepdog_controller.hpp"
 #include "herd/world_model.hpp"
@@ -35,7 +36,7 @@ class StatePublisher {
     auto& out = sample_.fault_windows();
     out.resize(windows.size());
     for (std::size_t k = 0; k < windows.size(); ++k) {
-      out[k].kind(windows[k].kind);
+      out[k].kind(dds::fault_kind(windows[k].kind));
       out[k].process(windows[k].process);
       out[k].from(windows[k].from);
       out[k].to(windows[k].to);

@@ -1,27 +1,26 @@
-// The world process: announces the scenario, waits for every agent, then ticks: observations
-// out (with the sensing rule), commands in, Euler step, measurements, outputs.
+// The world process: announces the scenario, waits for every agent, then ticks the shared tick
+// engine with the commands that arrive over DDS: observations out (with the sensing rule),
+// commands in, Euler step, measurements, outputs.
 #pragma once
 
 #include "command_gate.hpp"
 #include "inbox.hpp"
-#include "herd/run_recorder.hpp"
+#include "latency_book.hpp"
+#include "notices.hpp"
 #include "run_guard.hpp"
 #include "state_publisher.hpp"
 
 #include "herd/checkpoint.hpp"
+#include "herd/command_ledger.hpp"
 #include "herd/dds/node.hpp"
 #include "herd/deadline.hpp"
-#include "herd/link_stats.hpp"
-#include "herd/metrics.hpp"
+#include "herd/run_recorder.hpp"
+#include "herd/run_summary.hpp"
 #include "herd/scenario.hpp"
-#include "herd/world_model.hpp"
+#include "herd/tick_engine.hpp"
 
 #include "herdPubSubTypes.h"
 
-#include <deque>
-#include <map>
-#include <memory>
-#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -49,40 +48,49 @@ class WorldApp {
   int run();
 
  private:
-  /// What the world knows of one agent beyond its body.
-  struct Agent {
-    bool up = true;                 // false: lost (crash, liveliness, unresponsive); not waited for
-    int consecutive_misses = 0;
-    std::uint64_t missed = 0, rejected = 0, late = 0;
-    std::uint64_t observations_sent = 0;
-  };
-  struct FaultWindow {
-    std::string kind, process;
-    double from = 0.0, to = -1.0;   // to < 0: still open
-  };
-
+  // Startup (world_app.cpp)
+  void open_endpoints();
   void announce();
+  void announce_state(msg::RunState state, const RunEnding& ending = {});  // herd/control
   bool wait_for_agents();
+  int start_ticking();
+  int tick_loop();
+  // One tick over DDS (world_tick.cpp)
   void publish_observations();
   void publish_clock();
   void collect_lockstep();
+  void record_miss(int id);
   void collect_realtime();
-  void note_tick_start(double late_us, double period_us);
-  void apply(int id, const Inbox::Arrival& arrival);
-  void account(int id, const Inbox::Arrival& arrival, const char* status);
+  void take(int id, const Inbox::Arrival& arrival, const char* status);
+  void take_late();
   void settle_pending(bool all);
-  void note_dog(const msg::Command& c);
+  // Agents and faults between ticks (world_agents.cpp)
   void handle_notices();
+  void note_fault(const msg::FaultNotice& f);
   void report_foreign(bool all);  // foreign command writers into events.log (command_gate.hpp)
-  int leave_for(const std::string& rival);  // another run's world is on this domain: exit 3
   void mark_down(int id, const std::string& why);
   void mark_up(int id, const std::string& why);
   void report_progress(bool force);
-  nlohmann::json link_summary() const;
-  int finish(const std::string& reason, int exit_code, bool reached);
+  int leave_for(const std::string& rival);  // another run's world is on this domain: exit 3
+  // Checkpoints (world_checkpoint.cpp)
   void write_checkpoint();         // RUN_DIR/checkpoint.json for the tick about to run
   void restore(const Checkpoint& c);
   void note_resume(const Checkpoint& c);  // the gap, in events.log
+  // The end (world_summary.cpp)
+  int finish(const RunEnding& ending);
+  int finish_failed(const std::string& reason);
+  void announce_end(const RunEnding& ending);
+  nlohmann::json summary(const RunEnding& ending) const;
+  nlohmann::json transport_summary() const;
+  nlohmann::json commands_summary() const;
+  nlohmann::json link_summary() const;
+  nlohmann::json agents_summary() const;
+  nlohmann::json checkpoint_summary() const;
+  RunTimes times() const;
+
+  const WorldModel& world() const { return engine_.world(); }
+  double t() const { return engine_.world().t(); }
+  std::uint64_t tick() const { return engine_.world().tick(); }
 
   Scenario scenario_;
   std::string scenario_text_;
@@ -93,60 +101,41 @@ class WorldApp {
   Inbox inbox_;
   CommandGate gate_;
   RunGuard guard_;
-  dds::Writer<msg::ScenarioAnnouncement>* scenario_writer_ = nullptr;
-  dds::Writer<msg::RunControl>* control_writer_ = nullptr;
-  dds::Writer<msg::Clock>* clock_writer_ = nullptr;
-  std::vector<dds::Writer<msg::Observation>*> observation_writers_;
-  WorldModel world_;
-  RunMetrics metrics_;
+  Notices notices_;
+  struct Writers {
+    dds::Writer<msg::ScenarioAnnouncement>* scenario = nullptr;
+    dds::Writer<msg::RunControl>* control = nullptr;
+    dds::Writer<msg::Clock>* clock = nullptr;
+    std::vector<dds::Writer<msg::Observation>*> observation;  // by agent id
+  } writers_;
   RunRecorder recorder_;
-  StatePublisher state_;  // herd/state for observers
+  TickEngine engine_;
+  CommandLedger ledger_;
+  LatencyBook latency_;
   AdaptiveDeadline deadline_;
-  msg::Observation observation_;
-
-  Phase phase_ = Phase::Positioning;
-  std::size_t waypoint_ = 1;
-  std::vector<Agent> agent_;
-  std::vector<bool> in_contact_;
-  std::map<std::pair<std::uint64_t, int>, bool> pending_;  // (tick, agent) missed, not yet arrived
-  std::vector<double> rtt_us_;       // per answered (tick, agent), after warm-up
-  std::vector<double> tick_rtt_us_;  // per tick: first observation out -> last command in
-  std::vector<double> agent_us_;     // agent processing time (agent clock)
-  std::uint64_t lost_commands_ = 0;  // (tick, agent) pairs never answered
+  StatePublisher state_;  // herd/state for observers
   std::vector<FaultWindow> windows_;
-  // Realtime: how late each tick started, and how old the command in force was.
-  struct Applied {
-    std::uint64_t tick = 0;
-    std::int64_t sent_ns = 0;  // when the world sent the observation it answers
-  };
-  std::vector<Applied> applied_;
-  std::vector<double> tick_lateness_us_, command_age_ms_, command_age_ticks_;
-  std::uint64_t ticks_overrun_ = 0;
-
-  std::mutex notices_mutex_;         // filled on DDS threads, drained by the tick loop
-  struct LivelinessNote {
-    int agent;
-    bool alive;
-  };
-  std::deque<LivelinessNote> liveliness_notes_;
-  std::deque<msg::FaultNotice> fault_notices_;
+  msg::Observation observation_;
 
   // Checkpoints (herd/checkpoint.hpp): every so many ticks, and what earlier worlds of this run
   // spent before this one went on from one.
+  struct Resumed {
+    std::uint64_t at_tick = 0;     // the tick this world started from
+    int resumes = 0;
+    double wall_before_s = 0.0, ticking_before_s = 0.0;
+    std::optional<double> startup_first_s;
+  } resumed_;
   std::uint64_t scenario_hash_ = 0;
   std::uint64_t checkpoint_every_ = 1;
-  std::uint64_t resumed_at_ = 0;     // the tick this world started from
-  int resumes_ = 0;
-  double wall_before_s_ = 0.0, ticking_before_s_ = 0.0;
-  std::optional<double> startup_first_s_;
   std::vector<double> checkpoint_us_;  // time to write each checkpoint
 
-  std::int64_t tick_sent_ns_ = 0;
-  std::int64_t started_ns_ = 0;
-  std::int64_t ticking_ns_ = 0;  // when tick 0 began: the real-time factor leaves discovery out
-  std::int64_t last_progress_ns_ = 0;
-  std::int64_t last_announce_ns_ = 0;
-  std::uint64_t last_progress_tick_ = 0;
+  struct Wall {
+    std::int64_t started_ns = 0;
+    std::int64_t ticking_ns = 0;   // when tick 0 began: the real-time factor leaves discovery out
+    std::int64_t tick_sent_ns = 0;
+    std::int64_t last_progress_ns = 0, last_announce_ns = 0;
+    std::uint64_t last_progress_tick = 0;
+  } wall_;
 };
 
 }  // namespace herd::world

@@ -147,14 +147,16 @@ json to_json(const Checkpoint& c) {
   json contacts = json::object();
   for (const auto& [id, n] : c.metrics.contacts) contacts[std::to_string(id)] = n;
   json agents = json::array();
-  for (const CheckpointAgent& a : c.agents)
+  for (std::size_t id = 0; id < c.ledger.agents.size(); ++id) {
+    const AgentRecord& a = c.ledger.agents[id];
     agents.push_back({{"up", a.up}, {"consecutive_misses", a.consecutive_misses}, {"missed", a.missed},
                       {"rejected", a.rejected}, {"late", a.late}, {"observations_sent", a.observations_sent},
-                      {"in_contact", a.in_contact}});
+                      {"in_contact", id < c.in_contact.size() && c.in_contact[id]}});
+  }
   json pending = json::array();
-  for (const auto& [tick, agent] : c.pending) pending.push_back({tick, agent});
+  for (const auto& [tick, agent] : c.ledger.pending) pending.push_back({tick, agent});
   json windows = json::array();
-  for (const CheckpointWindow& w : c.windows)
+  for (const FaultWindow& w : c.windows)
     windows.push_back({{"kind", w.kind}, {"process", w.process}, {"from", w.from}, {"to", w.to}});
   const RunMetrics::State& m = c.metrics;
   return {{"format", kFormat},
@@ -176,7 +178,7 @@ json to_json(const Checkpoint& c) {
             {"dog_travel_m", m.dog_travel}, {"last_cf", xy(m.last_cf)}, {"last_dog", xy(m.last_dog)}}},
           {"agents", agents},
           {"pending", pending},
-          {"lost_commands", c.lost_commands},
+          {"lost_commands", c.ledger.lost_commands},
           {"fault_windows", windows},
           {"deadline", {{"window", c.deadline.window}, {"added", c.deadline.added}, {"cached_ms", c.deadline.cached_ms}}},
           {"ticks_overrun", c.ticks_overrun},
@@ -231,15 +233,15 @@ Checkpoint checkpoint_from_json(const json& j, const std::string& source, int ag
     list.fail(std::to_string(list.size()) + " agents for " + std::to_string(c.positions.size()) + " bodies");
   for (std::size_t k = 0; k < list.size(); ++k) {
     const Node a = list.at(k);
-    CheckpointAgent ag;
+    AgentRecord ag;
     ag.up = a.at("up").boolean();
     ag.consecutive_misses = int(a.at("consecutive_misses").count());
     ag.missed = a.at("missed").count();
     ag.rejected = a.at("rejected").count();
     ag.late = a.at("late").count();
     ag.observations_sent = a.at("observations_sent").count();
-    ag.in_contact = a.at("in_contact").boolean();
-    c.agents.push_back(ag);
+    c.in_contact.push_back(a.at("in_contact").boolean());
+    c.ledger.agents.push_back(ag);
   }
   const Node pending = root.at("pending");
   for (std::size_t k = 0; k < pending.size(); ++k) {
@@ -247,9 +249,9 @@ Checkpoint checkpoint_from_json(const json& j, const std::string& source, int ag
     if (p.size() != 2) p.fail("must be [tick, agent]");
     const std::uint64_t agent = p.at(std::size_t{1}).count();
     if (agent >= c.positions.size()) p.fail("agent " + std::to_string(agent) + " does not exist");
-    c.pending.emplace_back(p.at(std::size_t{0}).count(), int(agent));
+    c.ledger.pending.emplace_back(p.at(std::size_t{0}).count(), int(agent));
   }
-  c.lost_commands = root.at("lost_commands").count();
+  c.ledger.lost_commands = root.at("lost_commands").count();
   const Node windows = root.at("fault_windows");
   for (std::size_t k = 0; k < windows.size(); ++k) {
     const Node w = windows.at(k);

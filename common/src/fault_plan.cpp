@@ -2,6 +2,8 @@
 // the plan's queries, and YAML output that the parser reads back.
 #include "herd/fault_plan.hpp"
 
+#include "herd/agent_name.hpp"
+
 #include "herd/scenario.hpp"
 #include "herd/yaml_field.hpp"
 
@@ -210,7 +212,7 @@ bool FaultPlan::partitioned(const std::string& process, double t) const {
 
 std::vector<std::string> process_names(int sheep_count) {
   std::vector<std::string> names{kWorld, "sheepdog"};
-  for (int k = 1; k <= sheep_count; ++k) names.push_back("sheep-" + std::to_string(k));
+  for (int k = 1; k <= sheep_count; ++k) names.push_back(agent_name(k));
   return names;
 }
 

@@ -65,6 +65,7 @@ void CheckedFile::fail(const char* what) {
 }
 
 void CheckedFile::printf(const char* format, ...) {
+  if (!f_) throw WriteError(path_, "write after close");
   va_list args;
   va_start(args, format);
   errno = 0;
@@ -74,11 +75,13 @@ void CheckedFile::printf(const char* format, ...) {
 }
 
 void CheckedFile::puts(const std::string& text) {
+  if (!f_) throw WriteError(path_, "write after close");
   errno = 0;
   if (std::fwrite(text.data(), 1, text.size(), f_) != text.size()) fail("write failed");
 }
 
 void CheckedFile::flush() {
+  if (!f_) throw WriteError(path_, "write after close");
   errno = 0;
   if (std::fflush(f_) != 0 || std::ferror(f_)) fail("write failed");
 }

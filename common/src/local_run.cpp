@@ -1,8 +1,11 @@
 // The whole method in one process, without DDS: the reference the distributed run must match.
 #include "herd/local_run.hpp"
 
+#include "herd/tick_engine.hpp"
+
 #include <cmath>
 #include <optional>
+#include <vector>
 
 namespace herd {
 
@@ -17,36 +20,43 @@ SheepdogConfig sheepdog_config(const Scenario& scenario) {
   return c;
 }
 
-LocalRunResult run_local(const Scenario& scenario, RunMetrics* metrics,
-                         const TickObserver& observer, const TickStart& on_tick_start) {
-  WorldModel world(scenario);
-  std::optional<RunMetrics> own;
-  if (!metrics) metrics = &own.emplace(world);
+LocalRunResult run_local(const Scenario& scenario, RunMetrics* metrics, const TickObserver& observer,
+                         const TickStart& on_tick_start) {
+  LocalRunHooks hooks;
+  hooks.observer = observer;
+  hooks.on_tick_start = on_tick_start;
+  hooks.at_end = [metrics](const TickEngine& engine, RunEnd) {
+    if (metrics) *metrics = engine.metrics();
+  };
+  return run_local(scenario, hooks);
+}
+
+LocalRunResult run_local(const Scenario& scenario, const LocalRunHooks& hooks) {
+  TickEngine engine(scenario, hooks.recorder);
+  const WorldModel& world = engine.world();
   SheepdogController dog(sheepdog_config(scenario), scenario.map);
   std::vector<SheepController> sheep;
   for (int id : scenario.formation.ids)
-    sheep.emplace_back(scenario.formation, id, scenario.def.control,
-                       scenario.def.max_speed_of(id));
+    sheep.emplace_back(scenario.formation, id, scenario.def.control, scenario.def.max_speed_of(id));
 
-  const auto max_ticks = static_cast<std::uint64_t>(
-      std::llround(scenario.def.simulation.max_time / scenario.def.simulation.dt));
   LocalRunResult result;
-  while (world.tick() < max_ticks) {
+  std::optional<RunEnd> end;
+  while (!(end = engine.begin_tick())) {
     const SheepdogStep ds = dog.step(world.position(kSheepdogId), world.c_F(), world.t());
-    if (on_tick_start) on_tick_start(world, ds);
-    if (ds.phase == Phase::Done || ds.phase == Phase::Stalled) {
-      result.reached_goal = ds.phase == Phase::Done;
-      result.stalled = ds.phase == Phase::Stalled;
-      break;
-    }
-    for (const SheepController& s : sheep) world.set_command(s.id(), s.command(world.observe_sheep(s.id())));
-    world.set_command(kSheepdogId, ds.v);
-    metrics->add_contacts(world.step().contacts);
-    metrics->record(world);
-    if (observer) observer(world, ds, *metrics);
+    if (hooks.on_tick_start) hooks.on_tick_start(world, ds);
+    for (const SheepController& s : sheep) engine.command(s.id(), s.command(world.observe_sheep(s.id())));
+    engine.command(kSheepdogId, ds.v);
+    engine.guidance(ds.phase, ds.waypoint);
+    if ((end = engine.close_tick())) break;
+    engine.advance();
+    if (hooks.observer) hooks.observer(world, ds, engine.metrics());
   }
+  result.end = *end;
+  result.reached_goal = *end == RunEnd::GoalReached;
+  result.stalled = *end == RunEnd::Stalled;
   result.sim_time_s = world.t();
   result.ticks = world.tick();
+  if (hooks.at_end) hooks.at_end(engine, *end);
   return result;
 }
 

@@ -114,26 +114,4 @@ void RunRecorder::close() {
   latency_.close();
 }
 
-nlohmann::json outcome_figures(const Scenario& scenario, const WorldModel& world, const RunMetrics& metrics) {
-  const Vec2 cf = world.c_F();
-  nlohmann::json s;
-  s["sim_time_s"] = world.t();
-  s["ticks"] = world.tick();
-  s["dt"] = scenario.def.simulation.dt;
-  s["path_length_m"] = scenario.plan.path_length_m;
-  s["waypoints"] = scenario.plan.waypoints.size();
-  s["R_F"] = scenario.formation.R_F;
-  s["eps"] = scenario.eps;
-  s["final_c_F"] = to_json(cf);
-  s["final_distance_to_goal_m"] = (cf - scenario.def.goal).norm();
-  s["cf_travel_m"] = metrics.cf_travel_m();
-  s["dog_travel_m"] = metrics.dog_travel_m();
-  s["max_distortion"] = metrics.max_distortion();
-  s["mean_distortion"] = metrics.mean_distortion();
-  s["contacts"] = metrics.contacts();
-  s["min_clearance_m"] = metrics.min_clearance_m();
-  s["min_sheep_distance_m"] = metrics.min_sheep_distance_m();
-  return s;
-}
-
 }  // namespace herd

@@ -1,6 +1,7 @@
 // The live side of `herd view`: the newest state, scenario and end of the run on a domain.
 #include "live_feed.hpp"
 
+#include "herd/dds/convert.hpp"
 #include "herd/dds/topics.hpp"
 #include "herd/plan_json.hpp"
 #include "herd/scenario.hpp"
@@ -25,7 +26,7 @@ std::string state_json(const msg::WorldState& s) {
     bodies.push_back({{"id", b.id()}, {"x", b.position().x()}, {"y", b.position().y()}, {"up", b.up()}});
   nlohmann::json windows = nlohmann::json::array();
   for (const auto& w : s.fault_windows())
-    windows.push_back({{"kind", w.kind()}, {"process", w.process()}, {"from", w.from()}, {"to", w.to()}});
+    windows.push_back({{"kind", dds::to_string(w.kind())}, {"process", w.process()}, {"from", w.from()}, {"to", w.to()}});
   return nlohmann::json{{"run_id", s.run_id()},
                         {"scenario", s.scenario()},
                         {"tick", s.tick()},
@@ -34,7 +35,7 @@ std::string state_json(const msg::WorldState& s) {
                         {"real_time_factor", s.real_time_factor()},
                         {"bodies", bodies},
                         {"c_F", {s.c_F().x(), s.c_F().y()}},
-                        {"phase", to_string(static_cast<Phase>(s.phase()))},
+                        {"phase", to_string(dds::from_msg(s.phase()))},
                         {"waypoint", s.waypoint()},
                         {"distortion", s.distortion()},
                         {"fault_windows", windows}}
@@ -105,7 +106,7 @@ void LiveFeed::on_scenario(const msg::ScenarioAnnouncement& a) {
 }
 
 void LiveFeed::on_control(const msg::RunControl& c) {
-  if (!c.ended()) return;
+  if (c.state() != msg::RUN_ENDED) return;
   std::lock_guard<std::mutex> lock(mutex_);
   if (c.run_id() != run_id_) return;  // an end of a run this viewer never saw
   newest_.end = nlohmann::json{{"run_id", c.run_id()}, {"reason", c.reason()}, {"exit_code", c.exit_code()}}.dump();

@@ -3,6 +3,7 @@
 // last one at the run's last tick.
 #include "harness.hpp"
 
+#include "herd/dds/convert.hpp"
 #include "herd/dds/node.hpp"
 #include "herd/dds/process.hpp"
 #include "herd/dds/topics.hpp"
@@ -53,7 +54,7 @@ TEST(StateTopic, BoundedInWallTimeAndEqualToTheTrajectory) {
     EXPECT_GE(s.tick(), last_tick);
     last_tick = s.tick();
     EXPECT_DOUBLE_EQ(s.t(), tr.t[s.tick()]);
-    EXPECT_EQ(to_string(static_cast<Phase>(s.phase())), tr.phase[s.tick()]) << "tick " << s.tick();
+    EXPECT_EQ(to_string(dds::from_msg(s.phase())), tr.phase[s.tick()]) << "tick " << s.tick();
     EXPECT_EQ(s.waypoint(), tr.waypoint[s.tick()]);
     EXPECT_EQ(s.run_dir(), std::filesystem::absolute(dir).lexically_normal().string());
     ASSERT_EQ(s.bodies().size(), tr.sheep_ids.size() + 1);

@@ -53,7 +53,7 @@ static void usage(FILE *to) {
           "usage: cyclone_tap --domain D --sheep N --out FILE [--qos reliable|best_effort] [--timeout S] [--linger S]\n"
           "       cyclone_tap --domain D --check-names FILE\n"
           "Reads herd/obs/sheep_1..N, herd/obs/sheepdog, herd/scenario and herd/control of a herd run with\n"
-          "Cyclone DDS and writes one JSON object per sample to FILE; ends when herd/control says ended.\n"
+          "Cyclone DDS and writes one JSON object per sample to FILE; ends when herd/control says the run ended.\n"
           "--check-names creates a topic for every name in FILE (one a line) and lists those refused.\n"
           "Exit: 0 end announced (or every name accepted), 2 bad input or a refused name, 3 DDS failure,\n"
           "timeout (default 120 s) or a stop signal.\n");
@@ -157,6 +157,7 @@ static cJSON *scenario_json(const char *topic, const herd_msg_ScenarioAnnounceme
   cJSON_AddStringToObject(j, "run_id", s->run_id);
   cJSON_AddStringToObject(j, "source", s->source);
   cJSON_AddStringToObject(j, "yaml", s->yaml);
+  cJSON_AddNumberToObject(j, "protocol_version", s->protocol_version);
   return j;
 }
 
@@ -164,7 +165,9 @@ static cJSON *control_json(const char *topic, const herd_msg_RunControl *c) {
   cJSON *j = cJSON_CreateObject();
   cJSON_AddStringToObject(j, "topic", topic);
   cJSON_AddStringToObject(j, "run_id", c->run_id);
-  cJSON_AddBoolToObject(j, "ended", c->ended);
+  static const char *const states[] = {"waiting", "ticking", "ended"};
+  cJSON_AddStringToObject(j, "state", c->state <= herd_msg_RUN_ENDED ? states[c->state] : "?");
+  cJSON_AddNumberToObject(j, "tick", (double)c->tick);
   cJSON_AddStringToObject(j, "reason", c->reason);
   cJSON_AddNumberToObject(j, "exit_code", c->exit_code);
   return j;
@@ -196,7 +199,7 @@ static int drain(Tap *tap, FILE *out) {
       cJSON *j = tap->kind == kObservation ? observation_json(tap->name, samples[i])
                  : tap->kind == kScenario  ? scenario_json(tap->name, samples[i])
                                            : control_json(tap->name, samples[i]);
-      if (tap->kind == kControl && ((herd_msg_RunControl *)samples[i])->ended) ended = 1;
+      if (tap->kind == kControl && ((herd_msg_RunControl *)samples[i])->state == herd_msg_RUN_ENDED) ended = 1;
       ++tap->samples;
       if (!write_line(out, j)) {
         dds_return_loan(tap->reader, samples, n);

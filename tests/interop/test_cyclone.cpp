@@ -99,7 +99,9 @@ void expect_scenario_and_end(const TapRun& t) {
   const auto& scenario = t.lines.count(dds::kScenarioTopic) ? t.lines.at(dds::kScenarioTopic) : std::vector<nlohmann::json>{};
   const auto& control = t.lines.count(dds::kControlTopic) ? t.lines.at(dds::kControlTopic) : std::vector<nlohmann::json>{};
   ASSERT_FALSE(scenario.empty()) << "no sample on " << dds::kScenarioTopic;
-  ASSERT_EQ(control.size(), 1u) << "one end announcement on " << dds::kControlTopic;
+  // The run's state, newest only: a tap that joins late sees fewer of waiting, ticking, ended.
+  ASSERT_FALSE(control.empty()) << "no run state on " << dds::kControlTopic;
+  ASSERT_LE(control.size(), 3u);
   const std::string run_id = scenario.front().at("run_id");
   const std::string text = read_file(source("scenarios/open_field.yaml"));
   for (const auto& s : scenario) {  // the world re-announces every second: all of the same run
@@ -107,9 +109,10 @@ void expect_scenario_and_end(const TapRun& t) {
     EXPECT_EQ(s.at("yaml").get<std::string>(), text);
   }
   const nlohmann::json summary = read_json(t.run_dir + "/summary.json");
-  const nlohmann::json& end = control.front();
+  const nlohmann::json& end = control.back();
   EXPECT_EQ(end.at("run_id"), run_id);
-  EXPECT_TRUE(end.at("ended").get<bool>());
+  EXPECT_EQ(end.at("state"), "ended");
+  EXPECT_EQ(scenario.front().at("protocol_version").get<int>(), 2);
   EXPECT_EQ(end.at("exit_code").get<int>(), t.herd.exit_code);
   EXPECT_EQ(end.at("exit_code").get<int>(), summary.at("exit_code").get<int>());
   EXPECT_EQ(end.at("reason"), summary.at("end_reason"));

@@ -64,7 +64,7 @@ Eavesdropper::Eavesdropper(dds::Node& node, int sheep) {
     else if (t == dds::kFaultNoticeTopic)
       count_on<msg::FaultNoticePubSubType>(node, t, dds::kNoticeReader, n);
     else if (t == dds::kHelloTopic)
-      count_on<msg::CommandPubSubType>(node, t, dds::kNoticeReader, n);
+      count_on<msg::HelloPubSubType>(node, t, dds::kNoticeReader, n);
     else if (t.rfind("herd/obs/", 0) == 0)
       count_on<msg::ObservationPubSubType>(node, t, node.per_tick(dds::kObservationReader), n);
     else

@@ -55,7 +55,7 @@ TEST(Security, AParticipantWithoutCredentialsGetsNothingAndChangesNothing) {
   std::vector<dds::Writer<msg::Command>*> forged;
   for (int id = 0; id <= 4; ++id)
     forged.push_back(&outsider.writer<msg::CommandPubSubType>(dds::command_topic(id), outsider.per_tick(dds::kCommandWriter)));
-  auto& hello = outsider.writer<msg::CommandPubSubType>(dds::kHelloTopic, dds::kNoticeWriter);
+  auto& hello = outsider.writer<msg::HelloPubSubType>(dds::kHelloTopic, dds::kNoticeWriter);
 
   const std::string log = dir + "/herd.log";
   const pid_t herd = spawn({bin("herd"), "run", kOpenField, "--out", dir, "--domain", std::to_string(domain), "--keys",
@@ -72,11 +72,14 @@ TEST(Security, AParticipantWithoutCredentialsGetsNothingAndChangesNothing) {
     v.x(1.0);
     v.y(-1.0);
     c.velocity(v);
+    msg::Hello h;
+    h.run_id(run_id);
+    h.protocol_version(msg::HERD_PROTOCOL_VERSION);
     for (std::uint64_t k = 0; !done; ++k) {
       for (int id = 0; id <= 4; ++id) {
         c.agent(id);
-        c.tick(dds::kHelloTick);
-        hello.write(c);
+        h.agent(id);
+        hello.write(h);
         c.tick(k % 6000);
         forged[id]->write(c);
         matched = std::max(matched, forged[id]->matched().current());

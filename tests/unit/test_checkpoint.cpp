@@ -46,9 +46,10 @@ Checkpoint snapshot(const WorldModel& w, const RunMetrics& m, const SheepdogStep
   c.phase = last.phase;
   c.waypoint = last.waypoint;
   c.metrics = m.state();
-  c.agents.assign(w.positions().size(), CheckpointAgent{});
-  c.agents[2].missed = 3;
-  c.pending = {{w.tick() - 1, 2}};
+  c.ledger.agents.assign(w.positions().size(), AgentRecord{});
+  c.in_contact.assign(w.positions().size(), false);
+  c.ledger.agents[2].missed = 3;
+  c.ledger.pending = {{w.tick() - 1, 2}};
   c.windows = {{"crash", "sheep-3", 12.0, 16.0}, {"partition", "sheep-1", 30.0, -1.0}};
   c.deadline.window = {100.5, 0.1 + 0.2, 1e-300};
   c.deadline.added = 3;
@@ -124,7 +125,7 @@ TEST(Checkpoint, RoundTripIsExact) {
   EXPECT_EQ(back.waypoint, 3u);
   ASSERT_EQ(back.windows.size(), 2u);
   EXPECT_EQ(back.windows[1].to, -1.0);
-  EXPECT_EQ(back.pending, c.pending);
+  EXPECT_EQ(back.ledger.pending, c.ledger.pending);
 }
 
 // The message of read_checkpoint for a file holding `text`.

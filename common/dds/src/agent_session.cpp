@@ -37,7 +37,7 @@ AgentSession::AgentSession(int domain, int agent_id, NodeOptions options)
   node_.reader<msg::RunControlPubSubType>(
       kControlTopic, kDurableReader, [this](msg::RunControl& c, const fdds::SampleInfo&) {
         std::lock_guard<std::mutex> lock(mutex_);
-        if (c.ended() && c.run_id() == run_id_) {
+        if (c.state() == msg::RUN_ENDED && c.run_id() == run_id_) {
           spdlog::info("the world ended the run: {}", c.reason());
           ended_ = true;
         }
@@ -68,6 +68,9 @@ const Scenario& AgentSession::wait_for_scenario(std::chrono::milliseconds timeou
     announced_.wait_for(lock, 200ms, [this] { return announcement_.has_value(); });
     a = announcement_;
   }
+  if (a->protocol_version() != msg::HERD_PROTOCOL_VERSION)
+    throw DdsError("the world of run " + a->run_id() + " speaks protocol version " +
+                   std::to_string(a->protocol_version()) + ", this agent " + std::to_string(msg::HERD_PROTOCOL_VERSION));
   scenario_ = std::make_unique<Scenario>(build_scenario(parse_scenario(a->yaml(), a->source())));
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -111,7 +114,7 @@ void AgentSession::start(Answer answer) {
   command_.run_id(run_id_);
   command_.agent(agent_id_);
   command_writer_ = &node_.writer<msg::CommandPubSubType>(command_topic(agent_id_), node_.per_tick(kCommandWriter));
-  hello_writer_ = &node_.writer<msg::CommandPubSubType>(kHelloTopic, kNoticeWriter);
+  hello_writer_ = &node_.writer<msg::HelloPubSubType>(kHelloTopic, kNoticeWriter);
   observation_reader_ = &node_.reader<msg::ObservationPubSubType>(
       observation_topic(agent_id_), node_.per_tick(kObservationReader),
       [this](msg::Observation& o, const fdds::SampleInfo&) { on_observation(o); });
@@ -172,10 +175,10 @@ int AgentSession::serve() {
     }
     if (!observed_ && matched && std::chrono::steady_clock::now() - last_hello > hello_interval) {
       if (hello_said_) hello_interval = std::min<std::chrono::milliseconds>(2 * hello_interval, 1000ms);
-      msg::Command hello;
+      msg::Hello hello;
       hello.run_id(run_id_);
       hello.agent(agent_id_);
-      hello.tick(kHelloTick);
+      hello.protocol_version(msg::HERD_PROTOCOL_VERSION);
       hello.agent_sent_ns(now_ns());
       hello_writer_->write(hello);
       hello_said_ = true;

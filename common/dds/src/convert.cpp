@@ -1,6 +1,9 @@
 // Conversions between the IDL messages and the core library's plain types.
 #include "herd/dds/convert.hpp"
 
+#include <stdexcept>
+#include <string>
+
 namespace herd::dds {
 
 msg::Vec2 to_msg(const Vec2& v) {
@@ -49,6 +52,30 @@ SheepObservation sheep_observation(const msg::Observation& in) {
     obs.c_F = from_msg(in.c_F());
   }
   return obs;
+}
+
+msg::Phase to_msg(herd::Phase p) { return static_cast<msg::Phase>(static_cast<int>(p)); }
+
+// A phase this herd does not know is a sheepdog that cannot go on.
+herd::Phase from_msg(msg::Phase p) {
+  const int k = static_cast<int>(p);
+  return k >= 0 && k <= static_cast<int>(herd::Phase::Stalled) ? static_cast<herd::Phase>(k) : herd::Phase::Stalled;
+}
+
+const char* to_string(msg::FaultKind k) {
+  switch (k) {
+    case msg::FAULT_CRASH: return "crash";
+    case msg::FAULT_RESTART: return "restart";
+    case msg::FAULT_PARTITION: return "partition";
+    case msg::FAULT_HEAL: return "heal";
+  }
+  return "?";
+}
+
+msg::FaultKind fault_kind(const std::string& word) {
+  for (msg::FaultKind k : {msg::FAULT_CRASH, msg::FAULT_RESTART, msg::FAULT_PARTITION, msg::FAULT_HEAL})
+    if (word == to_string(k)) return k;
+  throw std::invalid_argument("no fault kind '" + word + "' (crash, restart, partition, heal)");
 }
 
 }  // namespace herd::dds

@@ -2,7 +2,9 @@
 // atomically into the run directory and read back strictly (one message naming file and field).
 #pragma once
 
+#include "herd/command_ledger.hpp"
 #include "herd/deadline.hpp"
+#include "herd/fault_plan.hpp"
 #include "herd/geometry.hpp"
 #include "herd/metrics.hpp"
 #include "herd/sheepdog_controller.hpp"
@@ -15,21 +17,6 @@
 #include <vector>
 
 namespace herd {
-
-/// What the world knows of one agent beyond its body, at the checkpoint.
-struct CheckpointAgent {
-  bool up = true;                ///< false: lost; a resumed world does not wait for it
-  int consecutive_misses = 0;
-  std::uint64_t missed = 0, rejected = 0, late = 0;
-  std::uint64_t observations_sent = 0;
-  bool in_contact = false;       ///< its step was refused at the last tick (contact events)
-};
-
-/// A fault window on the simulated clock (summary.json "fault_windows").
-struct CheckpointWindow {
-  std::string kind, process;
-  double from = 0.0, to = -1.0;  ///< to < 0: still open
-};
 
 struct Checkpoint {
   static constexpr int kVersion = 1;
@@ -44,10 +31,9 @@ struct Checkpoint {
   Phase phase = Phase::Positioning;       ///< the sheepdog's, as the world last heard it
   std::size_t waypoint = 1;
   RunMetrics::State metrics;
-  std::vector<CheckpointAgent> agents;    ///< by agent id
-  std::vector<std::pair<std::uint64_t, int>> pending;  ///< missed (tick, agent), not yet arrived
-  std::uint64_t lost_commands = 0;
-  std::vector<CheckpointWindow> windows;
+  LedgerState ledger;                     ///< the world's command ledger
+  std::vector<bool> in_contact;           ///< by agent id: its step was refused at the last tick
+  std::vector<FaultWindow> windows;
   AdaptiveDeadline::State deadline;
   std::uint64_t ticks_overrun = 0;        ///< realtime
   // Where the outputs stood: a resumed world cuts them back to here, so no row is lost or doubled.
@@ -65,7 +51,7 @@ nlohmann::json to_json(const Checkpoint& c);
 Checkpoint checkpoint_from_json(const nlohmann::json& j, const std::string& source, int agents = 0);
 
 /// Writes `path` through a temporary file and a rename: a reader finds the old checkpoint or
-/// the new one, never half of one. Throws std::runtime_error naming the file.
+/// the new one, never half of one. Throws WriteError naming the file.
 void write_checkpoint(const std::string& path, const Checkpoint& c);
 /// Reads `path`. Throws ScenarioError(path, FIELD, problem): missing file, torn or invalid JSON,
 /// or any problem of checkpoint_from_json.

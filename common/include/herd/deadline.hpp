@@ -22,6 +22,7 @@ class AdaptiveDeadline {
 
   AdaptiveDeadline() : AdaptiveDeadline(Params{}) {}
   explicit AdaptiveDeadline(const Params& params) : params_(params) {}
+  const Params& params() const { return params_; }
 
   /// A command's round trip, microseconds (on time or late: a late arrival widens the deadline).
   void add_rtt_us(double rtt_us);

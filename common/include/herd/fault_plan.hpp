@@ -48,6 +48,13 @@ struct PartitionFault {
   double to = 0.0;
 };
 
+/// A fault window on the simulated clock: when a process was down or cut off (summary.json's
+/// fault_windows, checkpoints, the world's state topic).
+struct FaultWindow {
+  std::string kind, process;     ///< kind: crash or partition
+  double from = 0.0, to = -1.0;  ///< seconds; to < 0: still open
+};
+
 struct FaultPlan {
   std::uint64_t seed = 0;
   std::vector<LinkFault> links;

@@ -2,7 +2,9 @@
 #pragma once
 
 #include "herd/metrics.hpp"
+#include "herd/run_recorder.hpp"
 #include "herd/sheepdog_controller.hpp"
+#include "herd/tick_engine.hpp"
 #include "herd/world_model.hpp"
 
 #include <functional>
@@ -10,6 +12,7 @@
 namespace herd {
 
 struct LocalRunResult {
+  RunEnd end = RunEnd::MaxTime;
   bool reached_goal = false;
   bool stalled = false;
   double sim_time_s = 0.0;
@@ -28,8 +31,18 @@ SheepdogConfig sheepdog_config(const Scenario& scenario);
 /// not integrated. What trajectory.csv records.
 using TickStart = std::function<void(const WorldModel&, const SheepdogStep&)>;
 
-/// Runs the scenario in lockstep to the goal, a stall, or max_time.
+/// Runs the scenario in lockstep to the goal, a stall, or max_time, through the tick engine the
+/// world uses (herd/tick_engine.hpp); `metrics` receives what it measured.
 LocalRunResult run_local(const Scenario& scenario, RunMetrics* metrics = nullptr,
                          const TickObserver& observer = {}, const TickStart& on_tick_start = {});
+
+/// What a caller of run_local can hook in.
+struct LocalRunHooks {
+  TickObserver observer;
+  TickStart on_tick_start;
+  RunRecorder* recorder = nullptr;  ///< the run's rows and events: the same bytes as the world's
+  std::function<void(const TickEngine&, RunEnd)> at_end;  ///< the state the run ended in, and why
+};
+LocalRunResult run_local(const Scenario& scenario, const LocalRunHooks& hooks);
 
 }  // namespace herd

@@ -14,10 +14,6 @@
 
 namespace herd {
 
-/// The figures of summary.json that the state of a run alone gives (times, distances, distortion,
-/// contacts, clearance), the same whoever ran it: the world process or herd run --in-process.
-nlohmann::json outcome_figures(const Scenario& scenario, const WorldModel& world, const RunMetrics& metrics);
-
 class RunRecorder {
  public:
   /// Creates `dir` (and parents), writes plan.json, opens trajectory.csv and events.log.

@@ -70,7 +70,7 @@ class AgentSession {
   Answer answer_;
   Reader<msg::ScenarioAnnouncement>* scenario_reader_ = nullptr;
   Writer<msg::Command>* command_writer_ = nullptr;
-  Writer<msg::Command>* hello_writer_ = nullptr;
+  Writer<msg::Hello>* hello_writer_ = nullptr;
   Reader<msg::Observation>* observation_reader_ = nullptr;
   msg::Command command_;
   std::atomic<bool> observed_{false};

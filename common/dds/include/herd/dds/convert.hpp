@@ -2,6 +2,7 @@
 #pragma once
 
 #include "herd/sheep_controller.hpp"
+#include "herd/sheepdog_controller.hpp"
 #include "herd/world_model.hpp"
 
 #include "herd.h"
@@ -17,5 +18,14 @@ void fill_sheep_observation(const SheepObservation& obs, msg::Observation& out);
 void fill_sheepdog_observation(const WorldModel& world, msg::Observation& out);
 
 SheepObservation sheep_observation(const msg::Observation& in);
+
+/// The sheepdog's phase on the wire and in the core library (the same order).
+msg::Phase to_msg(herd::Phase p);
+herd::Phase from_msg(msg::Phase p);
+
+/// "crash", "restart", "partition", "heal": the words of fault plans, events.log and summary.json.
+const char* to_string(msg::FaultKind k);
+/// Throws std::invalid_argument for a word that is no fault kind.
+msg::FaultKind fault_kind(const std::string& word);
 
 }  // namespace herd::dds

@@ -1,6 +1,8 @@
 // Process plumbing every herd binary shares: exit codes, logging, domain id, signals, clocks.
 #pragma once
 
+#include "herd/exit_codes.hpp"
+
 #include <CLI/CLI.hpp>
 
 #include <cstdint>
@@ -10,14 +12,6 @@
 #include <string>
 
 namespace herd {
-
-/// Documented exit statuses of every herd process.
-enum ExitCode : int {
-  kExitGoalReached = 0,  ///< world / herd run: goal reached; agents: ended cleanly
-  kExitNotReached = 1,   ///< max_time passed or the sheepdog stalled
-  kExitBadInput = 2,     ///< invalid scenario, flag or id
-  kExitRuntime = 3,      ///< a process died, DDS failed, a startup timeout
-};
 
 /// Options every DDS process takes: --domain, --log-level, --qos, --transport, --faults, --keys, --run-id.
 struct CommonOptions {

@@ -1,6 +1,8 @@
 // Topic names and agent names: the one place that spells them.
 #pragma once
 
+#include "herd/agent_name.hpp"
+
 #include <string>
 #include <vector>
 
@@ -17,8 +19,7 @@ inline const std::string kHelloTopic = "herd/hello";
 // The whole state for observers (viewers, recorders), at a rate bounded in wall time; no agent reads it.
 inline const std::string kStateTopic = "herd/state";
 
-/// "sheep-3", or "sheepdog" for id 0: the process name (logs, fault plans, files).
-inline std::string agent_name(int id) { return id == 0 ? "sheepdog" : "sheep-" + std::to_string(id); }
+using herd::agent_name;  // "sheep-3", or "sheepdog" for id 0 (herd/agent_name.hpp)
 /// "sheep_3", or "sheepdog": the agent's part of a topic name. DDS (and ROS 2) allow only letters,
 /// digits, '_' and '/' in topic names; Cyclone DDS refuses "herd/obs/sheep-3".
 inline std::string agent_topic_name(int id) { return id == 0 ? "sheepdog" : "sheep_" + std::to_string(id); }
@@ -36,8 +37,6 @@ inline std::vector<std::string> all_topics(int sheep) {
   return t;
 }
 
-/// Command.tick of a hello: the agent is matched and ready for tick 0.
-constexpr unsigned long long kHelloTick = ~0ULL;
 
 // Profile names in config/herd_profiles.xml. The per-tick kinds (observation, command) exist once
 // per QoS set: "<qos>.observation_writer", e.g. "reliable.observation_writer"; see Node::per_tick.

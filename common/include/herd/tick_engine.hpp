@@ -1,0 +1,74 @@
+// One tick of the method, written once: the commands and guidance in force, the row of the state
+// the tick starts from, the end test, the Euler step and what it measures. The world process and
+// herd run --in-process both drive it, so both write the same bytes.
+#pragma once
+
+#include "herd/metrics.hpp"
+#include "herd/run_recorder.hpp"
+#include "herd/scenario.hpp"
+#include "herd/sheepdog_controller.hpp"
+#include "herd/world_model.hpp"
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+namespace herd {
+
+/// How a run can end by the method itself (a process may also end it: a signal, a failure).
+enum class RunEnd { GoalReached, Stalled, MaxTime };
+/// "goal reached", "the sheepdog stalled", "max_time reached": summary.json's end_reason.
+const char* end_reason(RunEnd end);
+/// 0 for the goal, 1 otherwise.
+int exit_code(RunEnd end);
+
+/// The tick at which max_time is reached: the run's last row, never integrated.
+std::uint64_t max_ticks(const SimulationParams& simulation);
+
+class TickEngine {
+ public:
+  /// `recorder` receives the rows and events; null: nothing is written (tests, references).
+  TickEngine(const Scenario& scenario, RunRecorder* recorder);
+
+  /// At the start of a tick: at max_time, writes the last row and says so. Call once per tick.
+  std::optional<RunEnd> begin_tick();
+  /// Agent `id`'s velocity from this tick on; false (and the previous velocity stays) when it is
+  /// not finite.
+  bool command(int id, const Vec2& v) { return world_.set_command(id, v); }
+  /// The sheepdog's phase and waypoint for this tick, from its own step or from its command; a
+  /// change goes into events.log.
+  void guidance(Phase phase, std::size_t waypoint);
+  /// Every command of the tick is in: writes the row of the state the tick starts from and says
+  /// whether the guidance ends the run here (the goal or a stall); that tick is not integrated.
+  std::optional<RunEnd> close_tick();
+  /// The Euler step from the state the tick started from; contacts into events.log and metrics.
+  const StepOutcome& advance();
+
+  /// After a checkpoint: the guidance and which agents were in contact (world and metrics are
+  /// restored through their own accessors).
+  void restore(Phase phase, std::size_t waypoint, const std::vector<bool>& in_contact);
+
+  WorldModel& world() { return world_; }
+  const WorldModel& world() const { return world_; }
+  RunMetrics& metrics() { return metrics_; }
+  const RunMetrics& metrics() const { return metrics_; }
+  Phase phase() const { return phase_; }
+  std::size_t waypoint() const { return waypoint_; }
+  const std::vector<bool>& in_contact() const { return in_contact_; }
+  std::uint64_t max_ticks() const { return max_ticks_; }
+
+ private:
+  void event(const std::string& text);
+
+  const Scenario& scenario_;
+  RunRecorder* recorder_;
+  WorldModel world_;
+  RunMetrics metrics_;
+  std::uint64_t max_ticks_;
+  Phase phase_ = Phase::Positioning;
+  std::size_t waypoint_ = 1;
+  std::vector<bool> in_contact_;
+  StepOutcome last_step_;
+};
+
+}  // namespace herd

@@ -1,0 +1,80 @@
+// One tick of the method, written once (herd/tick_engine.hpp).
+#include "herd/tick_engine.hpp"
+
+#include "herd/agent_name.hpp"
+#include "herd/exit_codes.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace herd {
+
+const char* end_reason(RunEnd end) {
+  switch (end) {
+    case RunEnd::GoalReached: return "goal reached";
+    case RunEnd::Stalled: return "the sheepdog stalled";
+    case RunEnd::MaxTime: return "max_time reached";
+  }
+  return "?";
+}
+
+int exit_code(RunEnd end) { return end == RunEnd::GoalReached ? kExitGoalReached : kExitNotReached; }
+
+std::uint64_t max_ticks(const SimulationParams& simulation) {
+  return static_cast<std::uint64_t>(std::llround(simulation.max_time / simulation.dt));
+}
+
+TickEngine::TickEngine(const Scenario& scenario, RunRecorder* recorder)
+    : scenario_(scenario),
+      recorder_(recorder),
+      world_(scenario),
+      metrics_(world_),
+      max_ticks_(herd::max_ticks(scenario.def.simulation)),
+      in_contact_(scenario.formation.ids.size() + 1, false) {}
+
+void TickEngine::event(const std::string& text) {
+  if (recorder_) recorder_->event(world_.t(), text);
+}
+
+std::optional<RunEnd> TickEngine::begin_tick() {
+  if (world_.tick() < max_ticks_) return std::nullopt;
+  if (recorder_) recorder_->row(world_, phase_, waypoint_);
+  return RunEnd::MaxTime;
+}
+
+void TickEngine::guidance(Phase phase, std::size_t waypoint) {
+  if (phase == phase_ && waypoint == waypoint_) return;
+  if (waypoint != waypoint_)
+    event("waypoint " + std::to_string(waypoint_) + " reached, now " + std::to_string(waypoint));
+  if (phase != phase_) event(std::string("phase ") + to_string(phase));
+  phase_ = phase;
+  waypoint_ = waypoint;
+}
+
+std::optional<RunEnd> TickEngine::close_tick() {
+  if (recorder_) recorder_->row(world_, phase_, waypoint_);
+  if (phase_ == Phase::Done) return RunEnd::GoalReached;
+  if (phase_ == Phase::Stalled) return RunEnd::Stalled;
+  return std::nullopt;
+}
+
+const StepOutcome& TickEngine::advance() {
+  last_step_ = world_.step();
+  for (std::size_t id = 0; id < in_contact_.size(); ++id) {
+    const bool hit = std::find(last_step_.contacts.begin(), last_step_.contacts.end(), int(id)) !=
+                     last_step_.contacts.end();
+    if (hit && !in_contact_[id]) event("contact: " + agent_name(int(id)) + " blocked");
+    in_contact_[id] = hit;
+  }
+  metrics_.add_contacts(last_step_.contacts);
+  metrics_.record(world_);
+  return last_step_;
+}
+
+void TickEngine::restore(Phase phase, std::size_t waypoint, const std::vector<bool>& in_contact) {
+  phase_ = phase;
+  waypoint_ = waypoint;
+  in_contact_ = in_contact;
+}
+
+}  // namespace herd

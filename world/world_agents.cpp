@@ -1,0 +1,84 @@
+// Between ticks: agents lost and back, faults the supervisor injected, foreign writers, progress.
+#include "world_app.hpp"
+
+#include "herd/dds/convert.hpp"
+#include "herd/dds/process.hpp"
+
+#include <spdlog/spdlog.h>
+
+namespace herd::world {
+
+void WorldApp::mark_down(int id, const std::string& why) {
+  if (!ledger_.mark_down(id)) return;
+  engine_.command(id, Vec2::Zero());  // a lost agent's body stays where it is
+  recorder_.event(t(), "agent lost: " + agent_name(id) + " (" + why + ")");
+  spdlog::warn("t={:.2f} agent lost: {} ({})", t(), agent_name(id), why);
+}
+
+void WorldApp::mark_up(int id, const std::string& why) {
+  if (!ledger_.mark_up(id)) return;
+  recorder_.event(t(), "agent back: " + agent_name(id) + " (" + why + ")");
+  spdlog::info("t={:.2f} agent back: {} ({})", t(), agent_name(id), why);
+}
+
+void WorldApp::note_fault(const msg::FaultNotice& f) {
+  const std::string kind = dds::to_string(f.kind());
+  recorder_.event(t(), "fault injected at t=" + std::to_string(f.t()) + ": " + kind + " " + f.process());
+  if (f.kind() == msg::FAULT_CRASH || f.kind() == msg::FAULT_PARTITION)
+    windows_.push_back({kind, f.process(), f.t(), -1.0});
+  const std::string closes = f.kind() == msg::FAULT_RESTART ? "crash" : (f.kind() == msg::FAULT_HEAL ? "partition" : "");
+  for (FaultWindow& w : windows_)
+    if (w.kind == closes && w.process == f.process() && w.to < 0) w.to = f.t();
+  if (f.kind() == msg::FAULT_CRASH)
+    for (int id = 0; id < agents_; ++id)
+      if (agent_name(id) == f.process()) mark_down(id, "killed by the supervisor");
+}
+
+void WorldApp::handle_notices() {
+  std::deque<Notices::Liveliness> liveliness;
+  std::deque<msg::FaultNotice> faults;
+  notices_.take(liveliness, faults);
+  for (const Notices::Liveliness& n : liveliness) {
+    recorder_.event(t(), "liveliness: " + agent_name(n.agent) + (n.alive ? " is alive" : " lost"));
+    if (!n.alive) mark_down(n.agent, "its DDS participant left");
+  }
+  for (const msg::FaultNotice& f : faults) note_fault(f);
+  for (const Notices::Refused& r : notices_.take_refused()) {
+    const std::string line = "refused a hello from " + agent_name(r.agent) + ": it speaks protocol version " +
+                             std::to_string(r.version) + ", this world " + std::to_string(msg::HERD_PROTOCOL_VERSION);
+    recorder_.event(t(), line);
+    spdlog::error("{}", line);
+  }
+  // A restarted agent says hello again once it has the scenario and its endpoints.
+  const std::vector<bool> hello = inbox_.take_hellos();
+  for (int id = 0; id < agents_; ++id)
+    if (hello[id] && !ledger_.agent(id).up) mark_up(id, "hello after a restart");
+  if (now_ns() - wall_.last_announce_ns > 1'000'000'000) announce();
+  report_foreign(false);
+}
+
+int WorldApp::leave_for(const std::string& rival) {
+  spdlog::error("{}", rival);
+  announce();  // once more, so that the other world learns of this run too, and leaves as well
+  return finish_failed(rival);
+}
+
+void WorldApp::report_foreign(bool all) {
+  for (const std::string& line : gate_.take_reports(all)) {
+    recorder_.event(t(), line);
+    spdlog::warn("t={:.2f} {}", t(), line);
+  }
+}
+
+void WorldApp::report_progress(bool force) {
+  const std::int64_t now = now_ns();
+  if (!force && now - wall_.last_progress_ns < 1'000'000'000) return;
+  const double tps = (tick() - wall_.last_progress_tick) / ((now - wall_.last_progress_ns) / 1e9);
+  spdlog::info("t={:7.2f} s | c_F to goal {:6.2f} m | {:<11} waypoint {}/{} | {:6.0f} ticks/s | distortion {:.4f}",
+               t(), (world().c_F() - scenario_.def.goal).norm(), to_string(engine_.phase()), engine_.waypoint(),
+               scenario_.plan.waypoints.size() - 1, tps, engine_.metrics().distortion_now());
+  wall_.last_progress_ns = now;
+  wall_.last_progress_tick = tick();
+}
+
+}  // namespace herd::world
