@@ -3,14 +3,14 @@
 # Build from the repository root:  docker build -f docker/Dockerfile -t herd .
 # (docker/README.md: compose on one machine, one service per host across several.)
 
-# --- build: the install script the README uses, then the binaries only -------------------------
+# --- build: the install script demo.sh uses (its run set), then the binaries only --------------
 # Layers from the least to the most often changed, so that a rebuild reuses what it can: the
 # packages (rebuilt only when install-deps.sh changes), then the sources and the compile, which
 # keeps its ccache in a build cache mount so that a source change recompiles only what changed.
 FROM debian:bookworm AS build
 WORKDIR /src
 COPY scripts/install-deps.sh scripts/
-RUN ./scripts/install-deps.sh \
+RUN ./scripts/install-deps.sh --run \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends ccache \
  && rm -rf /var/lib/apt/lists/*
 # The sources of the binaries only (never a local build/ tree: its CMake cache names another

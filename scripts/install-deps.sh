@@ -1,25 +1,42 @@
 #!/usr/bin/env bash
 # Installs the Debian bookworm packages herd needs, when any is missing. Idempotent; needs root
 # (or sudo) only when something must be installed.
+# Usage: scripts/install-deps.sh [--run | --all]
+#   --run  what building the binaries and running a scenario needs (scripts/demo.sh, the image)
+#   --all  that and everything the tests need (default; scripts/test.sh, scripts/build.sh)
 set -euo pipefail
 
-packages=(
-  build-essential cmake
+set_name=${1:---all}
+case "$set_name" in
+  --run | --all) ;;
+  *) echo "install-deps.sh: unknown option '$set_name' (expected --run or --all)" >&2; exit 2 ;;
+esac
+
+# Building and running: the compiler, Fast DDS and its code generator, the libraries herd links,
+# OpenSSL (herd keys and the credential checks, as Fast DDS's security plugins), cpp-httplib
+# (herd view, linked into herd) and matplotlib (herd run draws trajectory.png and timeline.png).
+run_packages=(
+  build-essential cmake pkgconf
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
-  libeigen3-dev libspdlog-dev libgtest-dev libgmock-dev
-  libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
-  libssl-dev   # herd keys and the credential checks (OpenSSL's libcrypto, as Fast DDS's security plugins)
+  libeigen3-dev libspdlog-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
+  libssl-dev libcpp-httplib-dev
   python3-matplotlib
+)
+test_packages=(
+  libgtest-dev libgmock-dev
   # separate hosts and containers: scripts/netns-cluster.sh (namespaces, loss), scripts/gen-compose.sh
   # and the compose test (docker-compose validates a file without an engine)
   iproute2 nftables python3-yaml docker-compose
   # a second DDS vendor for the interop tests (tests/interop): Cyclone DDS, its idlc (in -tools,
   # only a Recommends of -dev) and cJSON for the client's JSON lines
   cyclonedds-dev cyclonedds-tools libcjson-dev
-  # herd view (cpp-httplib, found with pkg-config) and its browser tests (Debian's Chromium, driven
-  # by playwright-core from npm; no browser is ever downloaded)
-  libcpp-httplib-dev pkgconf chromium curl
+  # the browser tests: Debian's Chromium, driven by playwright-core from npm (no browser is ever
+  # downloaded)
+  chromium curl
 )
+
+packages=("${run_packages[@]}")
+[ "$set_name" = --all ] && packages+=("${test_packages[@]}")
 
 missing=()
 for p in "${packages[@]}"; do
@@ -27,8 +44,10 @@ for p in "${packages[@]}"; do
 done
 # herd export and the browser tests run on Node.js; its npm installs their modules at build time
 # (npm ci). A machine that already has node and npm (of any origin) keeps them.
-command -v node >/dev/null 2>&1 || missing+=(nodejs)
-command -v npm >/dev/null 2>&1 || missing+=(npm)
+if [ "$set_name" = --all ]; then
+  command -v node >/dev/null 2>&1 || missing+=(nodejs)
+  command -v npm >/dev/null 2>&1 || missing+=(npm)
+fi
 [ ${#missing[@]} -eq 0 ] && exit 0
 
 echo "installing: ${missing[*]}"
