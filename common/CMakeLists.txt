@@ -15,6 +15,7 @@ add_library(herd_core STATIC
   src/deadline.cpp
   src/link_stats.cpp
   src/fault_plan.cpp
+  src/file_keys.cpp
   src/loss_model.cpp
   src/run_recorder.cpp
   src/run_files.cpp

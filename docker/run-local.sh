@@ -4,11 +4,11 @@
 # container network of their own, UDP only. The scenario is mounted read-only, the run directory
 # is mounted for the world's outputs, and every container's output is kept in DIR/logs/.
 #
-# Usage: docker/run-local.sh SCENARIO [--discovery multicast|server] [--engine podman|docker]
+# Usage: docker/run-local.sh SCENARIO [--discovery simple|server] [--engine podman|docker]
 #          [--out DIR] [--domain N] [--image NAME] [--startup-timeout S] [--no-build]
 #        docker/run-local.sh --build-only [--engine podman|docker] [--image NAME]
 #
-#   --discovery M        multicast (default): Fast DDS simple discovery on the network;
+#   --discovery M        simple (default; "multicast" is the same): Fast DDS simple discovery on the network;
 #                        server: a fast-discovery-server container, and every process gets
 #                        ROS_DISCOVERY_SERVER=<its address>:11811 (no multicast discovery then).
 #   --engine E           podman (default when installed) or docker.
@@ -61,7 +61,8 @@ if [ -z "$ENGINE" ]; then
 fi
 case "$ENGINE" in podman|docker) ;; *) die "--engine: '$ENGINE' is not podman or docker" ;; esac
 command -v "$ENGINE" >/dev/null 2>&1 || fail "$ENGINE is not installed (scripts/container-host-setup.sh installs podman)"
-case "$DISCOVERY" in multicast|server) ;; *) die "--discovery: '$DISCOVERY' is not multicast or server" ;; esac
+# One vocabulary with herd run --discovery: simple (multicast) or server; "multicast" is kept.
+case "$DISCOVERY" in simple) DISCOVERY=multicast ;; multicast|server) ;; *) die "--discovery: '$DISCOVERY' is not simple or server" ;; esac
 [[ "$DOMAIN" =~ ^[0-9]+$ ]] && [ "$DOMAIN" -le 199 ] || die "--domain: '$DOMAIN' is not in [0, 199]"
 [[ "$STARTUP_TIMEOUT" =~ ^[0-9]+$ ]] || die "--startup-timeout: '$STARTUP_TIMEOUT' is not a whole number of seconds"
 

@@ -80,7 +80,8 @@ int main(int argc, char** argv) {
   auto* sweep_cmd = app.add_subcommand("sweep", "run a grid of experiments (scenario x loss x QoS x seed), compare them");
   sweep_cmd->add_option("spec", sweep.spec, "sweep YAML file")->required();
   sweep_cmd->add_option("--out", sweep.out_dir, "sweep directory (default: runs/<name>-<timestamp>/)");
-  sweep_cmd->add_option("--domain-base", sweep.domain_base, "DDS domain of the first run; run k uses base + k")
+  sweep_cmd->add_option("--domain-base", sweep.domain_base, "lowest DDS domain of the sweep: each run takes the lowest domain from here that no "
+                                                             "running cell holds (base .. base + jobs - 1)")
       ->check(CLI::Range(0, 199))
       ->capture_default_str();
   sweep_cmd->add_option("--jobs", sweep.jobs,

@@ -13,7 +13,7 @@ namespace herd::cli {
 struct SweepOptions {
   std::string spec;       ///< the sweep's YAML file
   std::string out_dir;    ///< DIR: results.csv, table.md, the plots, runs/<cell>/
-  int domain_base = 100;  ///< run k uses domain base + k, wrapping within [base, 199]
+  int domain_base = 100;  ///< the lowest domain of the sweep: each run takes the lowest one from here that no running run holds
   int jobs = 0;           ///< runs at a time; 0: default_sweep_jobs()
 };
 

@@ -9,9 +9,9 @@
 #   Deployment NAME-sheepdog, and per sheep a Deployment NAME-sheep-N (or, with --sheep
 #                                  statefulset, one StatefulSet NAME-sheep whose ordinal + 1 is the id)
 #
-# Usage: scripts/gen-k8s.sh SCENARIO [--discovery server|multicast] [options] > herd.yaml
+# Usage: scripts/gen-k8s.sh SCENARIO [--discovery server|simple] [options] > herd.yaml
 #        scripts/gen-k8s.sh --collector [--name NAME] [--image IMAGE] > collect.yaml
-#   --discovery M            server (default; pod networks rarely carry multicast), or multicast
+#   --discovery M            server (default; pod networks rarely carry multicast), or simple ("multicast")
 #                            (no server objects; only for a pod network that carries multicast)
 #   --discovery-address HOST the server's address as the processes dial it (default NAME-discovery,
 #                            the Service's DNS name); podman kube play, which has no Services,
@@ -57,7 +57,8 @@ while [ $# -gt 0 ]; do
 done
 # Object names are DNS labels; NAME-sheep-N-pod-0 (podman's pod name) must stay within 63.
 [[ "$NAME" =~ ^[a-z]([-a-z0-9]{0,30}[a-z0-9])?$ ]] || die "--name: '$NAME' is not a DNS label of at most 32 characters"
-case "$DISCOVERY" in server|multicast) ;; *) die "--discovery: '$DISCOVERY' is not server or multicast" ;; esac
+# One vocabulary with herd run --discovery: server or simple (multicast); "multicast" is kept.
+case "$DISCOVERY" in simple) DISCOVERY=multicast ;; server|multicast) ;; *) die "--discovery: '$DISCOVERY' is not server or simple" ;; esac
 case "$WORLD" in job|pod) ;; *) die "--world: '$WORLD' is not job or pod" ;; esac
 case "$SHEEP" in deployments|statefulset) ;; *) die "--sheep: '$SHEEP' is not deployments or statefulset" ;; esac
 case "$PULL" in Always|IfNotPresent|Never) ;; *) die "--pull-policy: '$PULL' is not Always, IfNotPresent or Never" ;; esac
@@ -100,7 +101,7 @@ EOF
   exit 0
 fi
 
-[ -n "$SCENARIO" ] || die "usage: gen-k8s.sh SCENARIO [--discovery server|multicast] [options] > herd.yaml (see --help)"
+[ -n "$SCENARIO" ] || die "usage: gen-k8s.sh SCENARIO [--discovery server|simple] [options] > herd.yaml (see --help)"
 INFO="$("$ROOT/scripts/scenario-sheep.sh" "$SCENARIO")" || exit 2
 SCEN_NAME="$(sed -n 1p <<<"$INFO")"
 read -r -a IDS <<<"$(sed -n 2p <<<"$INFO")"

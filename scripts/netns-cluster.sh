@@ -6,14 +6,14 @@
 # the namespaces, and the test subnet (10.231.0.0/24 unless HERD_NETNS_NET says otherwise) exists
 # only there. Traffic is UDP only (HERD_TRANSPORT=udp, --udp: no shared memory).
 #
-# Usage: scripts/netns-cluster.sh SCENARIO [--loss P] [--discovery multicast|server]
+# Usage: scripts/netns-cluster.sh SCENARIO [--loss P] [--discovery simple|server]
 #          [--qos reliable|best_effort] [--out DIR] [--domain N] [--build DIR]
 #          [--deadline-ms MS] [--startup-timeout S] [--log-level LEVEL] [--secure] [--keys DIR]
 #
 #   --loss P          each process namespace drops a share P (0 <= P < 1) of the UDP datagrams
 #                     leaving it (nftables, output hook, numgen random): both directions of every
 #                     link see loss P. The discovery server's own namespace is left lossless.
-#   --discovery M     multicast (default): Fast DDS simple discovery over 239.255.0.1;
+#   --discovery M     simple (default; "multicast" is the same): Fast DDS simple discovery over 239.255.0.1;
 #                     server: fast-discovery-server in its own namespace, every process gets
 #                     ROS_DISCOVERY_SERVER=<its address>:11811, and multicast UDP leaving the process
 #                     namespaces is dropped (and counted), so discovery can only go through it.
@@ -67,7 +67,8 @@ done
 [ -n "$SCENARIO" ] || { usage >&2; exit 2; }
 [ -f "$SCENARIO" ] || die "$SCENARIO: no such file"
 SCENARIO="$(cd "$(dirname "$SCENARIO")" && pwd)/$(basename "$SCENARIO")"
-case "$DISCOVERY" in multicast|server) ;; *) die "--discovery: '$DISCOVERY' is not multicast or server" ;; esac
+# One vocabulary with herd run --discovery: simple (multicast) or server; "multicast" is kept.
+case "$DISCOVERY" in simple) DISCOVERY=multicast ;; multicast|server) ;; *) die "--discovery: '$DISCOVERY' is not simple or server" ;; esac
 [[ "$DOMAIN" =~ ^[0-9]+$ ]] && [ "$DOMAIN" -le 199 ] || die "--domain: '$DOMAIN' is not in [0, 199]"
 [[ "$STARTUP_TIMEOUT" =~ ^[0-9]+([.][0-9]+)?$ ]] || die "--startup-timeout: '$STARTUP_TIMEOUT' is not a number"
 [ -z "$DEADLINE_MS" ] || [[ "$DEADLINE_MS" =~ ^[0-9]+([.][0-9]+)?$ ]] ||

@@ -25,6 +25,8 @@ target_compile_definitions(herd_unit_tests PRIVATE
   HERD_TEST_RESOURCES="${CMAKE_CURRENT_SOURCE_DIR}/resources")
 gtest_discover_tests(herd_unit_tests DISCOVERY_TIMEOUT 30)
 
+add_subdirectory(docs)  # docs/ against the code (label docs)
+
 if(HERD_WITH_DDS)
   add_subdirectory(integration)
   add_subdirectory(interop)   # a second DDS vendor (Cyclone DDS) on herd's topics; skipped without it

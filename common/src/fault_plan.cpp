@@ -2,6 +2,7 @@
 // the plan's queries, and YAML output that the parser reads back.
 #include "herd/fault_plan.hpp"
 
+#include "herd/file_keys.hpp"
 #include "herd/scenario.hpp"
 #include "herd/yaml_field.hpp"
 
@@ -57,15 +58,20 @@ LossSpec read_loss(const Field& f) {
   }
   f.check(f.is_map(), "expected a probability or a map {model: bernoulli | gilbert_elliott, ...}, got " + f.describe());
   // Without a model, a misspelt key (say "modle") is the likelier mistake than a forgotten one.
-  if (!f.optional("model")) f.check_keys({"model", "p_loss", "p", "r", "loss_in_bad", "loss_in_good"});
+  if (!f.optional("model")) {
+    std::vector<const char*> any_model = file_keys("loss.bernoulli");
+    for (const char* k : file_keys("loss.gilbert_elliott"))
+      if (std::find(any_model.begin(), any_model.end(), std::string(k)) == any_model.end()) any_model.push_back(k);
+    f.check_keys(any_model);
+  }
   const Field model_f = f.require("model");
   const std::string model = model_f.text();
   if (model == "bernoulli") {
-    f.check_keys({"model", "p_loss"});
+    f.check_keys(file_keys("loss.bernoulli"));
     loss.model = LossSpec::Model::Bernoulli;
     loss.p_loss = f.require("p_loss").probability();
   } else if (model == "gilbert_elliott") {
-    f.check_keys({"model", "p", "r", "loss_in_bad", "loss_in_good"});
+    f.check_keys(file_keys("loss.gilbert_elliott"));
     loss.model = LossSpec::Model::GilbertElliott;
     loss.p = f.require("p").probability();
     loss.r = f.require("r").probability();
@@ -80,7 +86,7 @@ LossSpec read_loss(const Field& f) {
 }
 
 LinkFault read_link(const Field& f, const std::vector<std::string>& processes) {
-  f.check_keys({"from", "to", "loss", "delay_ms", "jitter_ms"});
+  f.check_keys(file_keys("faults.links[]"));
   LinkFault link;
   if (auto v = f.optional("from")) link.from = read_process(*v, processes, true);
   if (auto v = f.optional("to")) link.to = read_process(*v, processes, true);
@@ -96,7 +102,7 @@ LinkFault read_link(const Field& f, const std::vector<std::string>& processes) {
 }
 
 CrashFault read_crash(const Field& f, const std::vector<std::string>& processes) {
-  f.check_keys({"process", "at", "restart_after"});
+  f.check_keys(file_keys("faults.crashes[]"));
   CrashFault crash;
   const Field process = f.require("process");
   crash.process = read_process(process, processes, false);
@@ -110,7 +116,7 @@ CrashFault read_crash(const Field& f, const std::vector<std::string>& processes)
 }
 
 PartitionFault read_partition(const Field& f, const std::vector<std::string>& processes) {
-  f.check_keys({"processes", "from", "to"});
+  f.check_keys(file_keys("faults.partitions[]"));
   PartitionFault part;
   const Field list = f.require("processes");
   const std::vector<Field> names = list.items();
@@ -163,7 +169,7 @@ std::string scalar(const std::string& s) {
 namespace yaml_field {
 
 FaultPlan read_faults(const Field& f, const std::vector<std::string>& processes) {
-  f.check_keys({"seed", "links", "crashes", "partitions"});
+  f.check_keys(file_keys("faults"));
   FaultPlan plan;
   if (auto v = f.optional("seed")) plan.seed = v->unsigned64();
   if (auto v = f.optional("links"))
@@ -219,7 +225,7 @@ FaultPlan parse_fault_file(const std::string& yaml_text, const std::string& sour
   const YAML::Node top = load_document(yaml_text, source);
   const Field root(top, "", source);
   if (!top.IsMap()) throw ScenarioError(source, "(top level)", "expected a map with the one key 'faults', got " + root.describe());
-  root.check_keys({"faults"});
+  root.check_keys(file_keys("fault_file"));
   return yaml_field::read_faults(root.require("faults"), processes);
 }
 

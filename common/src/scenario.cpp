@@ -1,6 +1,7 @@
 // Scenario files: strict YAML parsing that names the file and field of every mistake, then the formation/map/plan checks.
 #include "herd/scenario.hpp"
 
+#include "herd/file_keys.hpp"
 #include "herd/yaml_field.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -33,7 +34,7 @@ Vec2 read_place(const Field& f, const Rect& arena, const std::vector<Rect>& obst
 }
 
 Rect read_arena(const Field& f) {
-  f.check_keys({"origin", "size"});
+  f.check_keys(file_keys("arena"));
   const Vec2 origin = f.require("origin").grid_vec2();
   const Field size_f = f.require("size");
   const Vec2 size = size_f.grid_vec2();
@@ -56,13 +57,13 @@ Rect read_obstacle(const Field& f, const Rect& arena) {
 }
 
 void read_formation(const Field& f, ScenarioDef& def) {
-  f.check_keys({"sheep", "edges", "max_speed"});
+  f.check_keys(file_keys("formation"));
   if (auto s = f.optional("max_speed")) def.sheep_max_speed = s->positive();
 
   const Field sheep_f = f.require("sheep");
   const std::vector<Field> sheep = sheep_f.items();
   for (std::size_t k = 0; k < sheep.size(); ++k) {
-    sheep[k].check_keys({"id", "position", "max_speed"});
+    sheep[k].check_keys(file_keys("formation.sheep[]"));
     SheepDef s;
     const Field id_f = sheep[k].require("id");
     s.id = id_f.integer();
@@ -94,7 +95,7 @@ void read_formation(const Field& f, ScenarioDef& def) {
 }
 
 void read_control(const Field& f, ControlParams& c) {
-  f.check_keys({"eta", "eta_bar", "eps_d", "eps_f", "tol_position", "tol_waypoint"});
+  f.check_keys(file_keys("control"));
   if (auto v = f.optional("eta")) {
     c.eta = v->number();
     v->check(c.eta >= 0.0 && c.eta <= 1.0, "must lie in [0, 1], got " + fmt(c.eta));
@@ -109,7 +110,7 @@ void read_control(const Field& f, ControlParams& c) {
 }
 
 void read_simulation(const Field& f, SimulationParams& s) {
-  f.check_keys({"dt", "max_time", "mode", "deadline_ms", "miss_policy", "checkpoint_s"});
+  f.check_keys(file_keys("simulation"));
   if (auto v = f.optional("dt")) s.dt = v->positive();
   if (auto v = f.optional("max_time")) s.max_time = v->positive();
   if (auto v = f.optional("deadline_ms")) s.deadline_ms = v->positive();
@@ -173,8 +174,7 @@ ScenarioDef parse_scenario(const std::string& yaml_text, const std::string& sour
   const YAML::Node top = load_document(yaml_text, source);
   const Field root(top, "", source);
   if (!top.IsMap()) throw ScenarioError(source, "(top level)", "expected a map, got " + root.describe());
-  root.check_keys({"name", "arena", "obstacles", "formation", "sheepdog", "goal", "control", "map", "simulation",
-                  "faults"});
+  root.check_keys(file_keys("scenario"));
 
   ScenarioDef def;
   def.source = source;
@@ -187,14 +187,14 @@ ScenarioDef parse_scenario(const std::string& yaml_text, const std::string& sour
   read_formation(root.require("formation"), def);
 
   const Field dog = root.require("sheepdog");
-  dog.check_keys({"position", "speed"});
+  dog.check_keys(file_keys("sheepdog"));
   def.dog_position = read_place(dog.require("position"), def.arena, def.obstacles);
   if (auto v = dog.optional("speed")) def.dog_speed = v->positive();
 
   def.goal = read_place(root.require("goal"), def.arena, def.obstacles);
   if (auto c = root.optional("control")) read_control(*c, def.control);
   if (auto m = root.optional("map")) {
-    m->check_keys({"margin"});
+    m->check_keys(file_keys("map"));
     if (auto v = m->optional("margin")) def.margin = v->positive();
   }
   if (auto s = root.optional("simulation")) read_simulation(*s, def.simulation);

@@ -99,6 +99,10 @@ class Field {
 
   // A map holding only `known` keys, each at most once.
   void check_keys(std::initializer_list<const char*> known) const {
+    check_keys(std::vector<const char*>(known));
+  }
+
+  void check_keys(const std::vector<const char*>& known) const {
     check(node_.IsMap(), "expected a map, got " + describe());
     std::vector<std::string> seen;
     for (const auto& kv : node_) {
