@@ -18,7 +18,7 @@ struct RunOptions {
   std::string faults;             ///< fault plan file; wins over the scenario's `faults:` section
   std::string qos;                ///< QoS set of the per-tick topics (empty: $HERD_QOS, else reliable)
   std::string miss_policy;        ///< lockstep: hold or zero (empty: the scenario's)
-  std::string transport;          ///< udp or shm (empty: $HERD_TRANSPORT, else udp; a fault plan forces udp)
+  std::string transport;          ///< auto, udp or shm (empty: $HERD_TRANSPORT, else auto; a fault plan forces udp)
   std::string discovery = "auto"; ///< auto, simple (multicast) or server (one inside herd run)
   bool statistics = false;        ///< Fast DDS statistics DataWriters in every process
   bool in_process = false;        ///< the whole method in herd itself (run_local): no DDS, no processes

@@ -20,7 +20,6 @@ namespace herd::cli {
 namespace fs = std::filesystem;
 
 namespace {
-constexpr int kMaxDomain = 199;  // the project's domain ids: 0-199
 
 std::string lock_file(int domain) { return lock_dir() + "/domain-" + std::to_string(domain) + ".lock"; }
 
@@ -59,7 +58,7 @@ std::pair<int, int> domain_range() {
     throw std::invalid_argument("HERD_DOMAIN_RANGE: '" + text + "' is not LO-HI (e.g. 130-145)");
   const int lo = std::stoi(m[1]), hi = std::stoi(m[2]);
   if (lo > hi || hi > kMaxDomain)
-    throw std::invalid_argument("HERD_DOMAIN_RANGE: '" + text + "' is not a range within 0-199");
+    throw std::invalid_argument("HERD_DOMAIN_RANGE: '" + text + "' is not a range within 0-" + std::to_string(kMaxDomain));
   return {lo, hi};
 }
 }  // namespace

@@ -37,6 +37,10 @@ class DomainLease {
   std::string file_;
 };
 
+/// The largest DDS domain id of the project's runs (ids 0..kMaxDomain): 200 runs side by side,
+/// well within the ports DDS's port mapping leaves for a domain.
+constexpr int kMaxDomain = 199;
+
 /// The lock directory: $HERD_LOCK_DIR, else /tmp/herd-domains (made world-writable and sticky,
 /// like /tmp, so that every user's runs see each other's).
 std::string lock_dir();

@@ -8,7 +8,6 @@
 #include <spdlog/spdlog.h>
 
 #include <signal.h>
-#include <sys/wait.h>
 
 #include <algorithm>
 
@@ -83,7 +82,7 @@ void FaultScheduler::revive_agents(Supervisor& sup) {
   if (!world_restart_at_ && WallClock::now() >= revive_until_) return;
   for (const auto& [name, c] : sup.children()) {
     if (name == kWorld || c.running || killed_.count(name)) continue;
-    if (WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0) continue;  // it saw the end of the run
+    if (exited_cleanly(c.status)) continue;  // it saw the end of the run
     spdlog::info("{} gave up on the world while it was down: starting it again", name);
     sup.start(again(name));
     break;  // children() changed under the loop

@@ -2,6 +2,7 @@
 #include "in_process.hpp"
 
 #include "herd/dds/process.hpp"
+#include "herd/file_io.hpp"
 #include "herd/local_run.hpp"
 #include "herd/run_recorder.hpp"
 
@@ -9,7 +10,9 @@
 
 namespace herd::cli {
 
-nlohmann::json run_in_process(const Scenario& scenario, const std::filesystem::path& dir) {
+namespace {
+
+nlohmann::json run_to_the_end(const Scenario& scenario, const std::filesystem::path& dir) {
   RunRecorder recorder(dir.string(), scenario);
   recorder.event(0.0, "startup: scenario " + scenario.def.name + ", " + std::to_string(scenario.formation.ids.size()) +
                           " sheep and the sheepdog, in one process (no DDS)");
@@ -49,7 +52,25 @@ nlohmann::json run_in_process(const Scenario& scenario, const std::filesystem::p
   s.update(outcome);
   recorder.flush();
   recorder.summary(s);
+  recorder.close();
   return s;
+}
+
+}  // namespace
+
+nlohmann::json run_in_process(const Scenario& scenario, const std::filesystem::path& dir) {
+  try {
+    return run_to_the_end(scenario, dir);
+  } catch (const WriteError& e) {
+    // The outputs are incomplete: never a success. Say so in a summary if one still fits.
+    nlohmann::json s = {{"scenario", scenario.def.name}, {"reached_goal", false}, {"mode", "in-process"},
+                        {"exit_code", kExitRuntime},     {"failure", e.what()},   {"end_reason", std::string("write failed: ") + e.what()}};
+    try {
+      write_file_atomic((dir / "summary.json").string(), s.dump(2) + "\n");
+    } catch (const WriteError&) {
+    }
+    return s;
+  }
 }
 
 }  // namespace herd::cli

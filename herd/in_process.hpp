@@ -11,8 +11,8 @@ namespace herd::cli {
 
 /// Runs `scenario` to its end and writes the run directory a distributed run writes (plan.json,
 /// trajectory.csv, events.log, summary.json), so that the two compare file by file: in lockstep
-/// their trajectory.csv are the same bytes. Returns summary.json's content. Throws
-/// std::runtime_error when a file cannot be written.
+/// their trajectory.csv are the same bytes. Returns summary.json's content; a write that failed
+/// (herd::WriteError) makes it exit_code 3 with the message in "failure" and "end_reason".
 nlohmann::json run_in_process(const Scenario& scenario, const std::filesystem::path& dir);
 
 }  // namespace herd::cli

@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -29,40 +30,85 @@ std::string describe_status(int s) {
   return "ended (status " + std::to_string(s) + ")";
 }
 
+int exit_code_of(int s) {
+  if (WIFEXITED(s)) return WEXITSTATUS(s);
+  if (WIFSIGNALED(s)) return 128 + WTERMSIG(s);
+  return 128;
+}
+
+bool exited_cleanly(int s) { return WIFEXITED(s) && WEXITSTATUS(s) == 0; }
+
+namespace {
+
+// Between fork and exec in a child of a multithreaded parent only async-signal-safe calls are
+// allowed: no stdio, no allocation. The message is put together before the fork.
+[[noreturn]] void exec_child(char* const* argv, char* const* envp, const char* log_file, const char* failed,
+                             std::size_t failed_len, pid_t parent) {
+  // A supervisor killed with SIGKILL cannot clean up: make the kernel do it.
+  prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (getppid() != parent) _exit(127);
+  signal(SIGINT, SIG_IGN);  // Ctrl-C reaches the whole terminal group; the supervisor decides.
+  if (log_file) {
+    const int fd = open(log_file, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+      dup2(fd, STDOUT_FILENO);
+      dup2(fd, STDERR_FILENO);
+      close(fd);
+    }
+  }
+  // Nothing of the supervisor's own (the discovery server's sockets, the viewer's port, the
+  // domain lock) may outlive it in a child.
+  close_range(3, ~0U, 0);
+  if (envp)
+    execve(argv[0], argv, envp);
+  else
+    execv(argv[0], argv);
+  const int err = errno;
+  ssize_t ignored = write(STDERR_FILENO, failed, failed_len);
+  const char* why = strerrordesc_np(err);  // a constant table, unlike strerror
+  if (why) ignored = write(STDERR_FILENO, why, std::strlen(why));
+  ignored = write(STDERR_FILENO, "\n", 1);
+  (void)ignored;
+  _exit(127);
+}
+
+std::vector<char*> pointers(std::vector<std::string>& strings) {
+  std::vector<char*> p;
+  for (auto& a : strings) p.push_back(a.data());
+  p.push_back(nullptr);
+  return p;
+}
+
+}  // namespace
+
 void Supervisor::start(Child child) {
-  std::vector<char*> argv;
-  for (auto& a : child.argv) argv.push_back(a.data());
-  argv.push_back(nullptr);
+  const auto before = children_.find(child.name);
+  if (before != children_.end() && before->second.running)
+    throw std::runtime_error("cannot start " + child.name + ": its previous process (pid " +
+                             std::to_string(before->second.pid) + ") still runs");
+  if (child.argv.empty()) throw std::runtime_error("cannot start " + child.name + ": no executable");
+  std::vector<char*> argv = pointers(child.argv);
+  std::vector<char*> envp = pointers(child.env);
+  const std::string failed = "cannot start " + child.argv[0] + ": ";
   const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("fork failed: " + std::string(std::strerror(errno)));
-  if (pid == 0) {
-    // A supervisor killed with SIGKILL cannot clean up: make the kernel do it.
-    prctl(PR_SET_PDEATHSIG, SIGKILL);
-    if (getppid() != parent) _exit(127);
-    signal(SIGINT, SIG_IGN);  // Ctrl-C reaches the whole terminal group; the supervisor decides.
-    if (!child.log_file.empty()) {
-      const int fd = open(child.log_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      if (fd >= 0) {
-        dup2(fd, STDOUT_FILENO);
-        dup2(fd, STDERR_FILENO);
-        close(fd);
-      }
-    }
-    // Nothing of the supervisor's own (the discovery server's sockets, the viewer's port, the
-    // domain lock) may outlive it in a child.
-    close_range(3, ~0U, 0);
-    execv(argv[0], argv.data());
-    std::fprintf(stderr, "cannot start %s: %s\n", argv[0], std::strerror(errno));
-    _exit(127);
+  if (pid == 0)
+    exec_child(argv.data(), child.env.empty() ? nullptr : envp.data(),
+               child.log_file.empty() ? nullptr : child.log_file.c_str(), failed.data(), failed.size(), parent);
+  if (before != children_.end()) {  // an earlier incarnation: its usage stays in the totals
+    child.peak_rss_kb = before->second.peak_rss_kb;
+    child.cpu_s = before->second.cpu_s;
+    child.context_switches = before->second.context_switches;
+    child.starts = before->second.starts;
   }
   child.pid = pid;
   child.running = true;
+  ++child.starts;
   children_[child.name] = std::move(child);
 }
 
-std::vector<Child> Supervisor::reap() {
-  std::vector<Child> ended;
+void Supervisor::collect() {
   for (auto& [name, c] : children_) {
     if (!c.running) continue;
     int status = 0;
@@ -70,12 +116,18 @@ std::vector<Child> Supervisor::reap() {
     if (wait4(c.pid, &status, WNOHANG, &usage) == c.pid) {
       c.running = false;
       c.status = status;
-      c.peak_rss_kb = usage.ru_maxrss;
-      c.cpu_s = cpu_seconds(usage);
-      c.context_switches = usage.ru_nvcsw + usage.ru_nivcsw;
-      ended.push_back(c);
+      c.peak_rss_kb = std::max(c.peak_rss_kb, static_cast<long>(usage.ru_maxrss));
+      c.cpu_s += cpu_seconds(usage);
+      c.context_switches += usage.ru_nvcsw + usage.ru_nivcsw;
+      unreported_.push_back(c);
     }
   }
+}
+
+std::vector<Child> Supervisor::reap() {
+  collect();
+  std::vector<Child> ended;
+  ended.swap(unreported_);
   return ended;
 }
 
@@ -83,7 +135,7 @@ bool Supervisor::wait_ended(const std::string& name, int timeout_ms) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
   auto it = children_.find(name);
   while (it != children_.end() && it->second.running && std::chrono::steady_clock::now() < deadline) {
-    reap();
+    collect();
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   return it == children_.end() || !it->second.running;
@@ -120,6 +172,8 @@ Supervisor::Usage usage_of(pid_t pid) {
 Supervisor::Usage Supervisor::usage_now() const {
   Usage total;
   for (const auto& [name, c] : children_) {
+    total.cpu_s += c.cpu_s;  // its ended incarnations
+    total.context_switches += c.context_switches;
     if (!c.running) continue;
     const Usage u = usage_of(c.pid);
     total.cpu_s += u.cpu_s;
@@ -140,10 +194,10 @@ bool Supervisor::any_running() const {
 bool Supervisor::wait_all(int timeout_ms) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
   while (any_running() && std::chrono::steady_clock::now() < deadline) {
-    reap();
+    collect();
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  reap();
+  collect();
   return !any_running();
 }
 

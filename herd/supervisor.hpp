@@ -14,13 +14,24 @@ struct Child {
   std::string name;               ///< "world", "sheepdog", "sheep-3"
   std::vector<std::string> argv;  ///< argv[0] is the executable path
   std::string log_file;           ///< empty: inherit this process's stdout/stderr
+  /// The child's whole environment, "NAME=VALUE" each; empty: this process's own. herd run
+  /// configures a child here, never by changing its own environment.
+  std::vector<std::string> env;
   pid_t pid = -1;
   bool running = false;
   int status = 0;                 ///< raw wait status once it ended
-  long peak_rss_kb = 0;           ///< ru_maxrss once it ended
-  double cpu_s = 0.0;             ///< user + system CPU time once it ended
-  long context_switches = 0;      ///< voluntary + involuntary, once it ended
+  // Over every incarnation of this name (a crashed and restarted process), once it ended.
+  long peak_rss_kb = 0;           ///< the largest ru_maxrss
+  double cpu_s = 0.0;             ///< user + system CPU time, summed
+  long context_switches = 0;      ///< voluntary + involuntary, summed
+  int starts = 0;                 ///< how many times it was started
 };
+
+/// The status a process reports for a wait status: its exit status, else 128 + the signal.
+int exit_code_of(int wait_status);
+
+/// Whether a wait status is exit status 0.
+bool exited_cleanly(int wait_status);
 
 /// "exit status 3", "killed by signal 9 (Killed)".
 std::string describe_status(int wait_status);
@@ -30,10 +41,13 @@ double cpu_seconds(const struct rusage& usage);
 
 class Supervisor {
  public:
-  /// Starts a child; it dies with this process (PR_SET_PDEATHSIG). Throws std::runtime_error.
+  /// Starts a child; it dies with this process (PR_SET_PDEATHSIG). A name that ran before keeps
+  /// the usage of its earlier incarnations. Throws std::runtime_error (also while a child of that
+  /// name still runs).
   void start(Child child);
 
-  /// Reaps ended children without blocking; returns the ones that ended in this call.
+  /// Reaps ended children without blocking; returns every child that ended since the last call,
+  /// also those that wait_ended or wait_all reaped, each once.
   std::vector<Child> reap();
 
   /// SIGTERM to every running child, then SIGKILL to those still running after `grace_ms`.
@@ -56,7 +70,9 @@ class Supervisor {
   Usage usage_now() const;
 
  private:
+  void collect();  // reaps without blocking into unreported_
   std::map<std::string, Child> children_;
+  std::vector<Child> unreported_;  // ended, not yet returned by reap()
 };
 
 }  // namespace herd::cli

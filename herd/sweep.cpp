@@ -1,17 +1,19 @@
 // `herd sweep SPEC.yaml --out DIR`: one `herd run` per cell of scenario x loss x QoS x seed.
 #include "sweep.hpp"
 
+#include "domain_lock.hpp"
 #include "paths.hpp"
+#include "run_steps.hpp"
 #include "supervisor.hpp"
 
 #include "herd/checkpoint.hpp"
 #include "herd/run_files.hpp"
 #include "herd/dds/process.hpp"
+#include "herd/file_io.hpp"
 #include "herd/scenario.hpp"
 #include "herd/yaml_field.hpp"
 
 #include <sys/ioctl.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
@@ -202,13 +204,6 @@ std::string first_error(const fs::path& log) {
   return "";
 }
 
-nlohmann::json read_summary(const fs::path& dir) {
-  std::ifstream in(dir / "summary.json");
-  if (!in) return nlohmann::json::object();
-  nlohmann::json s = nlohmann::json::parse(in, nullptr, false);
-  return s.is_object() ? s : nlohmann::json::object();
-}
-
 std::string outcome_text(const Outcome& o) {
   const nlohmann::json* t = at_path(o.summary, "sim_time_s");
   const std::string sim = t && t->is_number() ? " " + fmt_number(std::round(t->get<double>() * 10) / 10) + " s" : "";
@@ -309,17 +304,11 @@ class Progress {
 };
 
 
-int exit_code_of(int wait_status) {
-  if (WIFEXITED(wait_status)) return WEXITSTATUS(wait_status);
-  if (WIFSIGNALED(wait_status)) return 128 + WTERMSIG(wait_status);
-  return kExitRuntime;
-}
-
 /// Runs argv to its end (output inherited); false if it could not run or failed, or on a stop signal.
 bool run_plot(const std::vector<std::string>& argv) {
   Supervisor sup;
   try {
-    sup.start({"plot", argv, ""});
+    sup.start({"plot", argv, "", {}});
   } catch (const std::exception&) {
     return false;
   }
@@ -331,13 +320,87 @@ bool run_plot(const std::vector<std::string>& argv) {
     sup.reap();
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
-  const int s = sup.children().at("plot").status;
-  return WIFEXITED(s) && WEXITSTATUS(s) == 0;
+  return exited_cleanly(sup.children().at("plot").status);
 }
 
 }  // namespace
 
 // ------------------------------------------------------------------------------------------------
+
+namespace {
+
+void parse_scenarios(const Field& top, const fs::path& spec_dir, SweepSpec& spec, std::vector<int>& sheep_counts) {
+  for (const Field& f : top.require_non_null("scenarios").one_or_more()) {
+    const std::string p = f.text();
+    const fs::path resolved = resolve_scenario(p, spec_dir);
+    f.check(!resolved.empty(), "no such file '" + p + "' (looked in the current directory, " + spec_dir.string() +
+                                   " and " + spec_dir.parent_path().string() + ")");
+    const Scenario s = load_scenario(resolved.string());  // throws ScenarioError naming that file
+    f.check(std::find(spec.scenario_names.begin(), spec.scenario_names.end(), s.def.name) == spec.scenario_names.end(),
+            "a second scenario named '" + s.def.name + "' (" + p + "): the run directories would collide");
+    spec.scenarios.push_back(resolved.string());
+    spec.scenario_names.push_back(s.def.name);
+    sheep_counts.push_back(static_cast<int>(s.formation.ids.size()));
+  }
+}
+
+std::vector<double> parse_loss(const Field& top) {
+  const auto f = top.optional_non_null("loss");
+  if (!f) return {0.0};
+  std::vector<double> loss;
+  for (const Field& item : f->one_or_more()) {
+    const double v = item.number();
+    item.check(v >= 0.0 && v <= 1.0, "a probability must lie in [0, 1], got " + fmt_number(v));
+    item.check(std::find(loss.begin(), loss.end(), v) == loss.end(), "duplicate value " + fmt_number(v));
+    loss.push_back(v);
+  }
+  return loss;
+}
+
+std::vector<std::string> parse_qos(const Field& top) {
+  const auto f = top.optional_non_null("qos");
+  if (!f) return {"reliable"};
+  std::vector<std::string> qos;
+  for (const Field& item : f->one_or_more()) {
+    const std::string q = item.text();
+    item.check(q == "reliable" || q == "reliable_large" || q == "best_effort",
+               "expected reliable, reliable_large or best_effort, got " + item.describe());
+    item.check(std::find(qos.begin(), qos.end(), q) == qos.end(), "duplicate value '" + q + "'");
+    qos.push_back(q);
+  }
+  return qos;
+}
+
+std::vector<std::uint64_t> parse_seeds(const Field& top) {
+  const auto f = top.optional_non_null("seeds");
+  if (!f) return {1};
+  std::vector<std::uint64_t> seeds;
+  for (const Field& item : f->one_or_more()) {
+    const std::uint64_t v = item.unsigned64();
+    item.check(item.text().size() <= 19, "expected a non-negative integer below 10^19, got " + item.describe());
+    item.check(std::find(seeds.begin(), seeds.end(), v) == seeds.end(), "duplicate value " + std::to_string(v));
+    seeds.push_back(v);
+  }
+  return seeds;
+}
+
+void parse_link(const Field& top, const std::vector<int>& sheep_counts, SweepSpec& spec) {
+  const auto f = top.optional_non_null("link");
+  if (!f) return;
+  f->check_keys({"from", "to"});
+  for (const char* end : {"from", "to"}) {
+    const auto e = f->optional_non_null(end);
+    if (!e) continue;
+    const std::string v = e->text();
+    for (std::size_t k = 0; k < spec.scenarios.size(); ++k)
+      e->check(known_process(v, sheep_counts[k], true),
+               "unknown process '" + v + "' for scenario " + spec.scenario_names[k] +
+                   " (any, world, sheepdog, sheep-1 .. sheep-" + std::to_string(sheep_counts[k]) + ")");
+    (std::string(end) == "from" ? spec.link_from : spec.link_to) = v;
+  }
+}
+
+}  // namespace
 
 SweepSpec load_sweep_spec(const std::string& path) {
   std::ifstream in(path);
@@ -353,71 +416,12 @@ SweepSpec load_sweep_spec(const std::string& path) {
   spec.name = name.text();
   name.check(!spec.name.empty() && spec.name.find('/') == std::string::npos && spec.name != "." && spec.name != "..",
              "must be a non-empty name without '/', got " + name.describe());
-
-  const fs::path spec_dir = fs::absolute(fs::path(path)).parent_path();
   std::vector<int> sheep_counts;
-  for (const Field& f : top.require_non_null("scenarios").one_or_more()) {
-    const std::string p = f.text();
-    const fs::path resolved = resolve_scenario(p, spec_dir);
-    f.check(!resolved.empty(), "no such file '" + p + "' (looked in the current directory, " + spec_dir.string() +
-                                   " and " + spec_dir.parent_path().string() + ")");
-    const Scenario s = load_scenario(resolved.string());  // throws ScenarioError naming that file
-    f.check(std::find(spec.scenario_names.begin(), spec.scenario_names.end(), s.def.name) == spec.scenario_names.end(),
-            "a second scenario named '" + s.def.name + "' (" + p + "): the run directories would collide");
-    spec.scenarios.push_back(resolved.string());
-    spec.scenario_names.push_back(s.def.name);
-    sheep_counts.push_back(static_cast<int>(s.formation.ids.size()));
-  }
-
-  if (const auto f = top.optional_non_null("loss")) {
-    for (const Field& item : f->one_or_more()) {
-      const double v = item.number();
-      item.check(v >= 0.0 && v <= 1.0, "a probability must lie in [0, 1], got " + fmt_number(v));
-      item.check(std::find(spec.loss.begin(), spec.loss.end(), v) == spec.loss.end(), "duplicate value " + fmt_number(v));
-      spec.loss.push_back(v);
-    }
-  } else {
-    spec.loss = {0.0};
-  }
-
-  if (const auto f = top.optional_non_null("qos")) {
-    for (const Field& item : f->one_or_more()) {
-      const std::string q = item.text();
-      item.check(q == "reliable" || q == "reliable_large" || q == "best_effort",
-                 "expected reliable, reliable_large or best_effort, got " + item.describe());
-      item.check(std::find(spec.qos.begin(), spec.qos.end(), q) == spec.qos.end(), "duplicate value '" + q + "'");
-      spec.qos.push_back(q);
-    }
-  } else {
-    spec.qos = {"reliable"};
-  }
-
-  if (const auto f = top.optional_non_null("seeds")) {
-    for (const Field& item : f->one_or_more()) {
-      const std::uint64_t v = item.unsigned64();
-      item.check(item.text().size() <= 19, "expected a non-negative integer below 10^19, got " + item.describe());
-      item.check(std::find(spec.seeds.begin(), spec.seeds.end(), v) == spec.seeds.end(),
-                 "duplicate value " + std::to_string(v));
-      spec.seeds.push_back(v);
-    }
-  } else {
-    spec.seeds = {1};
-  }
-
-  if (const auto f = top.optional_non_null("link")) {
-    f->check_keys({"from", "to"});
-    for (const char* end : {"from", "to"}) {
-      const auto e = f->optional_non_null(end);
-      if (!e) continue;
-      const std::string v = e->text();
-      for (std::size_t k = 0; k < spec.scenarios.size(); ++k)
-        e->check(known_process(v, sheep_counts[k], true),
-                 "unknown process '" + v + "' for scenario " + spec.scenario_names[k] +
-                     " (any, world, sheepdog, sheep-1 .. sheep-" + std::to_string(sheep_counts[k]) + ")");
-      (std::string(end) == "from" ? spec.link_from : spec.link_to) = v;
-    }
-  }
-
+  parse_scenarios(top, fs::absolute(fs::path(path)).parent_path(), spec, sheep_counts);
+  spec.loss = parse_loss(top);
+  spec.qos = parse_qos(top);
+  spec.seeds = parse_seeds(top);
+  parse_link(top, sheep_counts, spec);
   if (const auto f = top.optional_non_null("max_time")) {
     const double v = f->number();
     f->check(v > 0.0, "must be > 0, got " + fmt_number(v));
@@ -442,36 +446,9 @@ std::string sweep_fault_yaml(const SweepSpec& spec, double loss, std::uint64_t s
 
 int default_sweep_jobs() { return 2 * static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
 
-int sweep(const SweepOptions& o) {
-  install_stop_signals();
-  SweepSpec spec;
-  try {
-    spec = load_sweep_spec(o.spec);
-  } catch (const ScenarioError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return kExitBadInput;
-  }
-  if (o.domain_base < 0 || o.domain_base > 199 || o.jobs < 0) {
-    std::fprintf(stderr, "error: --domain-base must lie in [0, 199] and --jobs be >= 1\n");
-    return kExitBadInput;
-  }
-  const int domains = 200 - o.domain_base;
-  const int jobs = std::min(o.jobs == 0 ? default_sweep_jobs() : o.jobs, domains);
-  if (spec.max_time)
-    std::fprintf(stderr,
-                 "warning: %s: max_time: not passed on (herd run has no such flag); each scenario's own "
-                 "simulation.max_time applies\n",
-                 o.spec.c_str());
+namespace {
 
-  const fs::path dir = o.out_dir.empty() ? fs::path(default_out_dir(spec.name)) : fs::path(o.out_dir);
-  std::error_code ec;
-  fs::create_directories(dir / "runs", ec);
-  if (ec) {
-    std::fprintf(stderr, "error: cannot create %s: %s\n", (dir / "runs").c_str(), ec.message().c_str());
-    return kExitRuntime;
-  }
-  fs::copy_file(o.spec, dir / "spec.yaml", fs::copy_options::overwrite_existing, ec);
-
+std::vector<Cell> make_cells(const SweepSpec& spec, const fs::path& dir) {
   std::vector<Cell> cells;
   for (std::size_t si = 0; si < spec.scenarios.size(); ++si)
     for (double loss : spec.loss)
@@ -488,148 +465,158 @@ int sweep(const SweepOptions& o) {
           c.dir = dir / "runs" / c.name;
           cells.push_back(std::move(c));
         }
+  return cells;
+}
 
-  // The lossiest runs take longest (reliable at 50 % loss: minutes): started first, they no longer
-  // leave one job running alone at the end. The files keep the cells' order.
+/// The lossiest runs take longest (reliable at 50 % loss: minutes): started first, they no longer
+/// leave one job running alone at the end. The files keep the cells' order.
+std::vector<std::size_t> run_order(const std::vector<Cell>& cells, int jobs) {
   std::vector<std::size_t> order(cells.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   if (jobs > 1)
     std::stable_sort(order.begin(), order.end(),
                      [&cells](std::size_t a, std::size_t b) { return cells[a].loss > cells[b].loss; });
+  return order;
+}
 
-  const fs::path results_path = dir / "results.csv";
-  std::ofstream results(results_path, std::ios::trunc);
-  if (!results) {
-    std::fprintf(stderr, "error: cannot write %s\n", results_path.c_str());
-    return kExitRuntime;
+/// The cells of one sweep, run `jobs` at a time, each as its own `herd run`.
+class SweepRun {
+ public:
+  SweepRun(const SweepSpec& spec, const SweepOptions& o, const fs::path& dir, int jobs)
+      : spec_(spec), o_(o), dir_(dir), jobs_(jobs), cells_(make_cells(spec, dir)),
+        order_(run_order(cells_, jobs)), progress_(cells_.size(), jobs),
+        results_((dir / "results.csv").string(), "w") {
+    results_.puts(csv_header() + "\n");
+    results_.flush();
   }
-  results << csv_header() << "\n" << std::flush;
 
-  std::fprintf(stderr, "herd sweep %s: %zu runs (%zu scenario%s x %zu loss x %zu qos x %zu seed%s), %d at a time, "
-               "domains %d..%d; outputs in %s\n",
-               spec.name.c_str(), cells.size(), spec.scenarios.size(), spec.scenarios.size() == 1 ? "" : "s",
-               spec.loss.size(), spec.qos.size(), spec.seeds.size(), spec.seeds.size() == 1 ? "" : "s", jobs,
-               o.domain_base, o.domain_base + std::min(jobs, static_cast<int>(cells.size())) - 1, dir.c_str());
+  std::size_t size() const { return cells_.size(); }
+  /// Runs every cell; false when a signal stopped the sweep.
+  bool run();
+  /// results.csv in the cells' order (runs end out of order), checked.
+  void finish_results();
+  std::size_t goals = 0, misses = 0, failures = 0;
 
-  const std::string herd_exe = (exe_dir() / "herd").string();
-  Progress progress(cells.size(), jobs);
-  Supervisor sup;
-  std::map<std::string, std::pair<std::size_t, Clock::time_point>> running;  // child name -> cell, start
-  std::size_t next = 0, goals = 0, misses = 0, failures = 0;
-  std::set<int> domains_in_use;
-  bool interrupted = false;
+ private:
+  void start_next();
+  void ended(const Child& child);
+  void record(const Cell& c, const Outcome& out);
 
-  std::vector<std::pair<std::size_t, std::string>> rows;  // cell index, CSV row
-  auto record = [&](const Cell& c, Outcome out) {
-    rows.emplace_back(c.index, csv_row(c, out, jobs));
-    results << rows.back().second << "\n" << std::flush;  // on disk at once: a killed sweep keeps its rows
-    if (out.exit_code == kExitGoalReached)
-      ++goals;
-    else if (out.exit_code == kExitNotReached)
-      ++misses;
-    else
-      ++failures;
-    if (out.summary.contains("qos") && out.summary["qos"].is_string() && out.summary["qos"].get<std::string>() != c.qos)
-      progress.message("warning: " + c.name + ": summary.json says qos " + out.summary["qos"].get<std::string>());
-    progress.finished(c.index, out.wall_s, describe_cell(c) + ": " + outcome_text(out));
-  };
+  const SweepSpec& spec_;
+  const SweepOptions& o_;
+  fs::path dir_;
+  int jobs_;
+  std::vector<Cell> cells_;
+  std::vector<std::size_t> order_;
+  Progress progress_;
+  CheckedFile results_;
+  Supervisor sup_;
+  std::map<std::string, std::pair<std::size_t, Clock::time_point>> running_;  // child name -> cell, start
+  std::size_t next_ = 0;
+  std::set<int> domains_in_use_;
+  std::vector<std::pair<std::size_t, std::string>> rows_;  // cell index, CSV row
+};
 
-  while (true) {
-    if (stop_requested()) {
-      interrupted = true;
-      break;
+void SweepRun::record(const Cell& c, const Outcome& out) {
+  rows_.emplace_back(c.index, csv_row(c, out, jobs_));
+  results_.puts(rows_.back().second + "\n");
+  results_.flush();  // on disk at once: a killed sweep keeps its rows
+  if (out.exit_code == kExitGoalReached)
+    ++goals;
+  else if (out.exit_code == kExitNotReached)
+    ++misses;
+  else
+    ++failures;
+  if (out.summary.contains("qos") && out.summary["qos"].is_string() && out.summary["qos"].get<std::string>() != c.qos)
+    progress_.message("warning: " + c.name + ": summary.json says qos " + out.summary["qos"].get<std::string>());
+  progress_.finished(c.index, out.wall_s, describe_cell(c) + ": " + outcome_text(out));
+}
+
+void SweepRun::start_next() {
+  Cell& c = cells_[order_[next_++]];
+  // The lowest domain no running cell holds: runs started out of order never share one.
+  for (c.domain = o_.domain_base; domains_in_use_.count(c.domain); ++c.domain) {
+  }
+  Outcome out;
+  const fs::path faults = c.dir / "faults.yaml";
+  try {
+    std::error_code e;
+    fs::remove_all(c.dir, e);  // a stale summary.json from an earlier sweep must not be read as this run's
+    fs::create_directories(c.dir, e);
+    if (e) throw WriteError(c.dir.string(), e.message());
+    write_file_atomic(faults.string(), sweep_fault_yaml(spec_, c.loss, c.seed));
+  } catch (const WriteError& e) {
+    out.problem = std::string("cannot prepare the run: ") + e.what();
+    return record(c, out);
+  }
+  try {
+    sup_.start({c.name,
+                {(exe_dir() / "herd").string(), "run", c.scenario, "--out", c.dir.string(), "--domain",
+                 std::to_string(c.domain), "--qos", c.qos, "--faults", faults.string(), "--no-plot", "--log-level",
+                 "warn", "--agent-log-level", "warn",
+                 // Discovery and hellos cross the same lossy links: at 50 % loss they can take
+                 // longer than herd run's default 30 s.
+                 "--startup-timeout", "120"},
+                (c.dir / "herd.log").string(), {}});
+  } catch (const std::exception& ex) {
+    out.problem = std::string("could not start herd run: ") + ex.what();
+    return record(c, out);
+  }
+  running_[c.name] = {c.index, Clock::now()};
+  domains_in_use_.insert(c.domain);
+  progress_.started(c.index);
+}
+
+void SweepRun::ended(const Child& child) {
+  const auto it = running_.find(child.name);
+  if (it == running_.end()) return;
+  const Cell& c = cells_[it->second.first];
+  Outcome out;
+  out.started = true;
+  out.wall_s = std::chrono::duration<double>(Clock::now() - it->second.second).count();
+  out.exit_code = exit_code_of(child.status);
+  if (out.exit_code == 127) out.problem = "could not start herd run (see " + (c.dir / "herd.log").string() + ")";
+  out.summary = read_summary_file(c.dir);
+  if (out.exit_code != kExitGoalReached && out.exit_code != kExitNotReached && out.problem.empty() &&
+      !(out.summary.contains("failure") && out.summary["failure"].is_string()))
+    out.problem = first_error(c.dir / "herd.log");
+  running_.erase(it);
+  domains_in_use_.erase(c.domain);
+  record(c, out);
+}
+
+bool SweepRun::run() {
+  while (!stop_requested()) {
+    while (running_.size() < static_cast<std::size_t>(jobs_) && next_ < cells_.size()) start_next();
+    if (running_.empty() && next_ >= cells_.size()) {
+      progress_.close();
+      return true;
     }
-    while (running.size() < static_cast<std::size_t>(jobs) && next < cells.size()) {
-      Cell& c = cells[order[next++]];
-      // The lowest domain no running cell holds: runs started out of order never share one.
-      for (c.domain = o.domain_base; domains_in_use.count(c.domain); ++c.domain) {
-      }
-      Outcome out;
-      std::error_code e;
-      fs::remove_all(c.dir, e);  // a stale summary.json from an earlier sweep must not be read as this run's
-      fs::create_directories(c.dir, e);
-      const fs::path faults = c.dir / "faults.yaml";
-      if (!e) {
-        std::ofstream f(faults);
-        f << sweep_fault_yaml(spec, c.loss, c.seed);
-        if (!f.good()) e = std::make_error_code(std::errc::io_error);
-      }
-      if (e) {
-        out.problem = "cannot prepare " + c.dir.string() + ": " + e.message();
-        record(c, out);
-        continue;
-      }
-      try {
-        sup.start({c.name,
-                   {herd_exe, "run", c.scenario, "--out", c.dir.string(), "--domain", std::to_string(c.domain), "--qos",
-                    c.qos, "--faults", faults.string(), "--no-plot", "--log-level", "warn", "--agent-log-level", "warn",
-                    // Discovery and hellos cross the same lossy links: at 50 % loss they can take
-                    // longer than herd run's default 30 s.
-                    "--startup-timeout", "120"},
-                   (c.dir / "herd.log").string()});
-      } catch (const std::exception& ex) {
-        out.problem = std::string("could not start herd run: ") + ex.what();
-        record(c, out);
-        continue;
-      }
-      running[c.name] = {c.index, Clock::now()};
-      domains_in_use.insert(c.domain);
-      progress.started(c.index);
+    for (const Child& child : sup_.reap()) {
+      if (stop_requested()) break;  // a Ctrl-C reaches the child's process group too: no result
+      ended(child);
     }
-    if (running.empty() && next >= cells.size()) break;
-
-    for (const Child& child : sup.reap()) {
-      // A Ctrl-C reaches the child's process group too; its exit then is not a result.
-      if (stop_requested()) {
-        interrupted = true;
-        break;
-      }
-      const auto it = running.find(child.name);
-      if (it == running.end()) continue;
-      const Cell& c = cells[it->second.first];
-      Outcome out;
-      out.started = true;
-      out.wall_s = std::chrono::duration<double>(Clock::now() - it->second.second).count();
-      out.exit_code = exit_code_of(child.status);
-      if (out.exit_code == 127) out.problem = "could not start herd run (see " + (c.dir / "herd.log").string() + ")";
-      out.summary = read_summary(c.dir);
-      if (out.exit_code != kExitGoalReached && out.exit_code != kExitNotReached && out.problem.empty() &&
-          !(out.summary.contains("failure") && out.summary["failure"].is_string()))
-        out.problem = first_error(c.dir / "herd.log");
-      running.erase(it);
-      domains_in_use.erase(c.domain);
-      record(c, out);
-    }
-    if (interrupted) break;
-    progress.tick();
+    progress_.tick();
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
+  progress_.message("herd sweep: stopped by a signal; stopping the current run" +
+                    std::string(running_.size() == 1 ? "" : "s"));
+  sup_.stop_all(15000);  // herd run stops its own children and writes its summary on SIGTERM
+  progress_.close();
+  return false;
+}
 
-  if (interrupted) {
-    progress.message("herd sweep: stopped by a signal; stopping the current run" +
-                     std::string(running.size() == 1 ? "" : "s"));
-    sup.stop_all(15000);  // herd run stops its own children and writes its summary on SIGTERM
-  }
-  progress.close();
-  results.close();
-  if (jobs > 1) {  // runs end out of order: the file follows the cells' order
-    std::sort(rows.begin(), rows.end());
-    std::ofstream sorted(dir / "results.csv.tmp", std::ios::trunc);
-    sorted << csv_header() << "\n";
-    for (const auto& [index, row] : rows) sorted << row << "\n";
-    sorted.close();
-    if (sorted) fs::rename(dir / "results.csv.tmp", results_path, ec);
-  }
+void SweepRun::finish_results() {
+  results_.close();
+  if (jobs_ <= 1) return;
+  std::sort(rows_.begin(), rows_.end());
+  std::string text = csv_header() + "\n";
+  for (const auto& [index, row] : rows_) text += row + "\n";
+  write_file_atomic((dir_ / "results.csv").string(), text);
+}
 
-  const std::size_t ran = goals + misses + failures;
-  std::fprintf(stderr, "herd sweep %s: %zu of %zu runs: %zu reached the goal, %zu did not, %zu failed\n",
-               spec.name.c_str(), ran, cells.size(), goals, misses, failures);
-  std::fprintf(stderr, "results           %s\n", results_path.c_str());
-  if (interrupted) {
-    std::fprintf(stderr, "herd sweep: stopped before the end; results.csv holds the %zu finished runs\n", ran);
-    return kExitRuntime;
-  }
-
+/// table.md and the plots, by plot_sweep.py; a warning when they cannot be drawn.
+void draw_sweep(const fs::path& dir) {
   const fs::path script = share_file("plot_sweep.py");
   std::vector<std::string> plot_cmd{"/usr/bin/python3", script.string(), dir.string()};
   if (!fs::exists(plot_cmd[0])) plot_cmd = {"/usr/bin/env", "python3", script.string(), dir.string()};
@@ -638,8 +625,67 @@ int sweep(const SweepOptions& o) {
                  dir.c_str());
   else
     std::fprintf(stderr, "table             %s\n", (dir / "table.md").c_str());
+}
 
-  return failures == 0 ? 0 : kExitRuntime;
+/// The sweep directory with its runs/ and a copy of the spec. Throws WriteError.
+fs::path make_sweep_dir(const SweepOptions& o, const SweepSpec& spec) {
+  const fs::path dir = o.out_dir.empty() ? fs::path(default_out_dir(spec.name)) : fs::path(o.out_dir);
+  std::error_code ec;
+  fs::create_directories(dir / "runs", ec);
+  if (ec) throw WriteError((dir / "runs").string(), ec.message());
+  copy_file_checked(o.spec, (dir / "spec.yaml").string());
+  return dir;
+}
+
+int run_sweep(const SweepOptions& o, const SweepSpec& spec, int jobs) {
+  const fs::path dir = make_sweep_dir(o, spec);
+  SweepRun run(spec, o, dir, jobs);
+  std::fprintf(stderr, "herd sweep %s: %zu runs (%zu scenario%s x %zu loss x %zu qos x %zu seed%s), %d at a time, "
+               "domains %d..%d; outputs in %s\n",
+               spec.name.c_str(), run.size(), spec.scenarios.size(), spec.scenarios.size() == 1 ? "" : "s",
+               spec.loss.size(), spec.qos.size(), spec.seeds.size(), spec.seeds.size() == 1 ? "" : "s", jobs,
+               o.domain_base, o.domain_base + std::min(jobs, static_cast<int>(run.size())) - 1, dir.c_str());
+  const bool complete = run.run();
+  run.finish_results();
+  const std::size_t ran = run.goals + run.misses + run.failures;
+  std::fprintf(stderr, "herd sweep %s: %zu of %zu runs: %zu reached the goal, %zu did not, %zu failed\n",
+               spec.name.c_str(), ran, run.size(), run.goals, run.misses, run.failures);
+  std::fprintf(stderr, "results           %s\n", (dir / "results.csv").c_str());
+  if (!complete) {
+    std::fprintf(stderr, "herd sweep: stopped before the end; results.csv holds the %zu finished runs\n", ran);
+    return kExitRuntime;
+  }
+  draw_sweep(dir);
+  return run.failures == 0 ? 0 : kExitRuntime;
+}
+
+}  // namespace
+
+int sweep(const SweepOptions& o) {
+  install_stop_signals();
+  SweepSpec spec;
+  try {
+    spec = load_sweep_spec(o.spec);
+  } catch (const ScenarioError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitBadInput;
+  }
+  if (o.domain_base < 0 || o.domain_base > kMaxDomain || o.jobs < 0) {
+    std::fprintf(stderr, "error: --domain-base must lie in [0, %d] and --jobs be >= 1\n", kMaxDomain);
+    return kExitBadInput;
+  }
+  const int jobs = std::min(o.jobs == 0 ? default_sweep_jobs() : o.jobs, kMaxDomain + 1 - o.domain_base);
+  if (spec.max_time)
+    std::fprintf(stderr,
+                 "warning: %s: max_time: not passed on (herd run has no such flag); each scenario's own "
+                 "simulation.max_time applies\n",
+                 o.spec.c_str());
+  try {
+    return run_sweep(o, spec, jobs);
+  } catch (const std::exception& e) {  // a write that failed (WriteError names the file), or worse
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitRuntime;
+  }
 }
 
 }  // namespace herd::cli

@@ -13,7 +13,7 @@ namespace herd::cli {
 struct SweepOptions {
   std::string spec;       ///< the sweep's YAML file
   std::string out_dir;    ///< DIR: results.csv, table.md, the plots, runs/<cell>/
-  int domain_base = 100;  ///< run k uses domain base + k, wrapping within [base, 199]
+  int domain_base = 100;  ///< the first domain: a cell takes the lowest one from here no running cell holds
   int jobs = 0;           ///< runs at a time; 0: default_sweep_jobs()
 };
 

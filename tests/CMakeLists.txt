@@ -30,6 +30,7 @@ if(HERD_WITH_DDS)
   add_subdirectory(interop)   # a second DDS vendor (Cyclone DDS) on herd's topics; skipped without it
   add_subdirectory(security)
   add_subdirectory(browser)  # herd view in Chromium, herd export read back (label browser, view)
+  add_subdirectory(cli)      # herd_cli_tests: the parts of the herd command (label cli-unit)
   # `herd generate` then `herd check`, and its refusals: the herd binary alone, no DDS traffic.
   add_test(NAME generate_cli
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/generate_test.sh $<TARGET_FILE:herd>

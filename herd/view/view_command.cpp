@@ -26,6 +26,7 @@ int view(const ViewOptions& o) {
   v.port = o.port;
   v.run_dir = o.run_dir;
   v.keys = o.keys;
+  v.transport = o.transport;
   v.web_dir = share_file("web").string();
   if (o.run_dir.empty()) {
     try {
@@ -53,9 +54,11 @@ int check_run_viewer_port(int port) {
   return 0;
 }
 
-int open_run_viewer(int domain, int port, const std::string& keys, std::unique_ptr<view::Viewer>& out) {
+int open_run_viewer(int domain, int port, const std::string& keys, const std::string& transport,
+                    std::unique_ptr<view::Viewer>& out) {
   view::ViewerOptions v;
   v.keys = keys;
+  v.transport = transport;
   v.domain = domain;
   v.port = port;
   v.web_dir = share_file("web").string();

@@ -12,6 +12,7 @@ namespace herd::cli {
 struct ViewOptions {
   std::optional<int> domain;  ///< live: --domain, else $HERD_DOMAIN, else 0
   int port = 8765;            ///< 0: any free port
+  std::string transport = "udp";  ///< live: the run's transport (herd run takes shm for small runs)
   std::string run_dir;        ///< a replay of this run; empty: live
   std::string keys;           ///< live, secure run: its keystore (the monitor's identity)
 };
@@ -23,7 +24,8 @@ int view(const ViewOptions& options);
 int check_run_viewer_port(int port);
 
 /// `herd run --view`: a live viewer on `domain`; 0, or the exit status after one message.
-int open_run_viewer(int domain, int port, const std::string& keys, std::unique_ptr<view::Viewer>& out);
+int open_run_viewer(int domain, int port, const std::string& keys, const std::string& transport,
+                    std::unique_ptr<view::Viewer>& out);
 
 /// After the run: the viewer stays (the page turns to the replay) until SIGINT or SIGTERM.
 void keep_viewer_open(const view::Viewer& viewer);

@@ -13,6 +13,7 @@ Viewer::Viewer(const ViewerOptions& o) {
   if (o.run_dir.empty()) {
     dds::NodeOptions node;
     node.keys = o.keys;
+    node.transport = o.transport;
     live_ = std::make_unique<LiveFeed>(o.domain, node);
   } else {
     load_run_dir(o.run_dir);  // every problem now, as one message, rather than in the page later

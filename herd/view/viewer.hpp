@@ -15,6 +15,7 @@ struct ViewerOptions {
   std::string run_dir;    ///< empty: live on `domain`; else a replay of this run directory
   std::string web_dir;    ///< the page's files (share/herd/web beside the binaries)
   std::string keys;       ///< a secure run's keystore: the live feed joins as the `monitor`
+  std::string transport = "udp";  ///< live: the run's transport (udp or shm), which the feed must share
 };
 
 class Viewer {

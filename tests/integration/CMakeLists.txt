@@ -15,6 +15,7 @@ add_executable(herd_integration_tests
   test_statistics.cpp
   test_state.cpp
   test_recovery.cpp
+  test_transport.cpp
 )
 target_link_libraries(herd_integration_tests PRIVATE herd_test_harness herd_dds GTest::gtest_main)
 target_compile_definitions(herd_integration_tests PRIVATE
@@ -35,6 +36,13 @@ add_test(NAME sweep_smoke
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:herd> ${PROJECT_SOURCE_DIR}
                  ${CMAKE_BINARY_DIR}/test-runs/sweep)
 set_tests_properties(sweep_smoke PROPERTIES LABELS integration TIMEOUT 900 RUN_SERIAL TRUE)
+
+# herd run into a 60 kB tmpfs, in process and over DDS: exit 3 naming the file, never 0.
+# Needs root and mount; skipped (77) otherwise.
+add_test(NAME disk_full
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/disk_full_test.sh $<TARGET_FILE:herd> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_BINARY_DIR}/test-runs/disk_full 164)
+set_tests_properties(disk_full PROPERTIES LABELS integration TIMEOUT 300 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
 
 # One network namespace per process (scripts/netns-cluster.sh): multicast discovery, a discovery
 # server, then 20 % loss. Needs root and `ip netns`; skipped (77) otherwise.

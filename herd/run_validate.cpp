@@ -1,0 +1,113 @@
+// herd run, step 1: the options, scenario, resume checkpoint and fault plan, checked together.
+#include "run_steps.hpp"
+
+#include "paths.hpp"
+
+#include "herd/dds/process.hpp"
+#include "herd/dds/topics.hpp"
+#include "herd/run_files.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+
+namespace herd::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// The scenario's bytes in the run directory, which herd run --resume RUN_DIR reads.
+constexpr const char* kScenarioCopy = "scenario.yaml";
+
+[[noreturn]] void bad(const std::string& message) { throw RunError(kExitBadInput, message); }
+
+/// --resume RUN_DIR: the run directory, scenario and fault plan of the run, and its checkpoint.
+void resolve_resume(RunOptions& o, std::optional<Checkpoint>& resume) {
+  if (o.in_process) bad("--resume with --in-process: an in-process run writes no checkpoint");
+  if (!o.out_dir.empty() && fs::path(o.out_dir) != fs::path(o.resume))
+    bad("--out " + o.out_dir + " with --resume " + o.resume + ": a resumed run goes on in its own directory");
+  o.out_dir = o.resume;
+  if (o.scenario.empty()) o.scenario = (fs::path(o.resume) / kScenarioCopy).string();
+  if (o.faults.empty() && fs::exists(fs::path(o.resume) / "fault_plan.yaml"))
+    o.faults = (fs::path(o.resume) / "fault_plan.yaml").string();
+  resume = read_checkpoint(checkpoint_path(o.resume));
+  if (resume->scenario_hash != text_hash(read_text_file(o.scenario)))
+    throw ScenarioError(checkpoint_path(o.resume), "scenario_hash",
+                        "written for another scenario text ('" + resume->scenario + "') than " + o.scenario);
+  spdlog::info("resuming {} from its checkpoint of tick {} (t={:.2f} s), run {}", o.resume, resume->tick, resume->t,
+               resume->run_id);
+}
+
+/// The fault plan: a --faults file wins over the scenario's section. The supervisor cuts
+/// processes off on the world's clock, which a cut-off world stops sending.
+std::optional<FaultPlan> load_plan(const RunOptions& o, const Scenario& scenario) {
+  std::optional<FaultPlan> plan;
+  if (!o.faults.empty())
+    plan = load_fault_file(o.faults, process_names(static_cast<int>(scenario.formation.ids.size())));
+  else if (!scenario.def.faults.empty())
+    plan = scenario.def.faults;
+  if (plan)
+    for (const PartitionFault& p : plan->partitions)
+      for (const std::string& name : p.processes)
+        if (name == "world")
+          throw ScenarioError(o.faults.empty() ? o.scenario : o.faults, "faults.partitions",
+                              "the world cannot be partitioned: its clock drives the fault schedule");
+  return plan;
+}
+
+// Fast DDS 2.9.1 asserts in SecurityManager::encode_rtps_message (an empty receiving list) when
+// secure clients talk through a discovery server, and aborts the process.
+constexpr const char* kNoSecureServer =
+    "Fast DDS 2.9's discovery server aborts on secure traffic, so secure runs discover by multicast";
+
+void check_combinations(const ValidRun& v) {
+  const RunOptions& o = v.o;
+  if (v.secure && o.statistics) bad("--statistics with --secure: the permissions grant no Fast DDS statistics topic");
+  if (v.transport.value == dds::kTransportShm && o.discovery == "server")
+    bad("--discovery server with --transport shm: the server listens on UDP");
+  if (v.secure && o.discovery == "server") bad("--discovery server with --secure: " + std::string(kNoSecureServer));
+  if (v.secure && o.in_process) bad("--in-process with --secure: an in-process run has no participant to secure");
+  // No process boundary to inject a fault at, and no wall clock to tick on.
+  if (o.in_process && (!o.faults.empty() || o.mode == "realtime"))
+    bad(std::string("--in-process runs in lockstep without faults: drop ") +
+        (o.faults.empty() ? "--mode realtime" : "--faults"));
+  if (v.resume && v.resume->agents.size() != v.scenario.formation.ids.size() + 1)
+    bad(checkpoint_path(o.out_dir) + ": positions: " + std::to_string(v.resume->agents.size()) + " bodies where " +
+        o.scenario + " has " + std::to_string(v.scenario.formation.ids.size() + 1));
+}
+
+}  // namespace
+
+namespace {
+
+/// The scenario, with the options --resume resolves and the checkpoint it reads.
+ValidRun load_inputs(RunOptions o) {
+  std::optional<Checkpoint> resume;
+  if (!o.resume.empty()) resolve_resume(o, resume);
+  Scenario scenario = load_scenario(o.scenario);
+  ValidRun v(std::move(o), std::move(scenario));
+  v.resume = std::move(resume);
+  if (!v.o.in_process) v.plan = load_plan(v.o, v.scenario);
+  return v;
+}
+
+}  // namespace
+
+ValidRun validate(const RunOptions& options, const RunEnvironment& env) {
+  std::optional<ValidRun> loaded;
+  try {
+    loaded.emplace(load_inputs(options));
+  } catch (const ScenarioError& e) {
+    bad(e.what());
+  }
+  ValidRun& v = *loaded;
+  v.secure = v.o.secure || !v.o.keys.empty();
+  v.transport = v.o.in_process ? Choice{"none", "in-process"}
+                               : choose_transport(v.o.transport, env.transport, v.sheep(), v.plan.has_value());
+  check_combinations(v);
+  v.dir = v.o.out_dir.empty() ? fs::path(default_out_dir(v.scenario.def.name)) : fs::path(v.o.out_dir);
+  return std::move(v);
+}
+
+}  // namespace herd::cli

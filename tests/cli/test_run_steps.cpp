@@ -1,0 +1,150 @@
+// herd run's steps without DDS traffic: its choices, the children's argv and environment, the
+// tick-start watch on events.log, what an ended child means, and validation's refusals.
+#include "run_steps.hpp"
+
+#include "herd/dds/process.hpp"
+
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+namespace herd::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kOpenField = std::string(HERD_SOURCE_DIR) + "/scenarios/open_field.yaml";
+
+fs::path scratch(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("herd_cli_tests-" + std::to_string(getpid())) / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+TEST(ChooseTransport, AutoTakesSharedMemoryForASmallRunWithoutAPlan) {
+  EXPECT_EQ(choose_transport("", "", 4, false).value, "shm");
+  EXPECT_EQ(choose_transport("", "", kLargeFormationSheep, false).value, "udp");
+  const Choice lossy = choose_transport("", "", 4, true);
+  EXPECT_EQ(lossy.value, "udp");
+  EXPECT_NE(lossy.why.find("fault plan"), std::string::npos) << lossy.why;
+}
+
+TEST(ChooseTransport, AFlagOrTheEnvironmentWinsButAPlanForcesUdp) {
+  EXPECT_EQ(choose_transport("udp", "shm", 4, false).value, "udp");
+  EXPECT_EQ(choose_transport("", "udp", 4, false).value, "udp");
+  EXPECT_EQ(choose_transport("shm", "", 40, false).value, "shm");
+  EXPECT_EQ(choose_transport("shm", "", 4, true).value, "udp");
+}
+
+TEST(ChooseQos, FlagThenEnvironmentThenSize) {
+  EXPECT_EQ(choose_qos("best_effort", "reliable", 4, false).value, "best_effort");
+  EXPECT_EQ(choose_qos("", "best_effort", 40, false).value, "best_effort");
+  EXPECT_EQ(choose_qos("", "", 40, false).value, "reliable_large");
+  EXPECT_EQ(choose_qos("", "", 40, true).value, "reliable");
+  EXPECT_EQ(choose_qos("", "", 4, false).value, "reliable");
+}
+
+TEST(ChooseDiscovery, AutoBySizeExceptSecureOrSharedMemory) {
+  EXPECT_EQ(choose_discovery("auto", 40, false, false, false).value, "server");
+  EXPECT_EQ(choose_discovery("auto", 4, false, false, false).value, "simple");
+  EXPECT_EQ(choose_discovery("auto", 40, true, false, false).value, "simple");
+  EXPECT_EQ(choose_discovery("auto", 40, false, true, false).value, "simple");
+  EXPECT_EQ(choose_discovery("auto", 4, false, false, true).value, "external");
+  EXPECT_EQ(choose_discovery("server", 4, false, false, false).value, "server");
+}
+
+TEST(ChildEnvironment, SetsReplacesAndRemovesOnlyWhatItIsTold) {
+  const std::vector<std::string> base{"PATH=/bin", "ROS_DISCOVERY_SERVER=10.0.0.1:1", "HOME=/root"};
+  const auto env = child_environment(base, {{"ROS_DISCOVERY_SERVER", std::nullopt}, {"FASTDDS_STATISTICS", "X"}});
+  EXPECT_EQ(env, (std::vector<std::string>{"PATH=/bin", "HOME=/root", "FASTDDS_STATISTICS=X"}));
+  const auto server = child_environment(base, {{"ROS_DISCOVERY_SERVER", "127.0.0.1:2"}});
+  EXPECT_EQ(server, (std::vector<std::string>{"PATH=/bin", "HOME=/root", "ROS_DISCOVERY_SERVER=127.0.0.1:2"}));
+}
+
+bool has_pair(const std::vector<std::string>& argv, const std::string& flag, const std::string& value) {
+  for (std::size_t k = 0; k + 1 < argv.size(); ++k)
+    if (argv[k] == flag && argv[k + 1] == value) return true;
+  return false;
+}
+
+TEST(BuildChildren, EveryChildGetsTheSharedFlagsItsOwnEnvironmentAndTheScenarioCopy) {
+  RunOptions o;
+  o.scenario = kOpenField;
+  o.out_dir = scratch("children").string();
+  const ValidRun v = validate(o, RunEnvironment{});
+  Acquired a;
+  a.run_id = "r1";
+  a.scenario_file = (v.dir / "scenario.yaml").string();
+  const ChildSetup setup{shared_args(v, a, "reliable"), {"A=1", "ROS_DISCOVERY_SERVER=127.0.0.1:9"}, "/opt/herd/bin"};
+  const char* own_before = std::getenv("ROS_DISCOVERY_SERVER");
+  const std::vector<Child> children = build_children(v, a, setup);
+  ASSERT_EQ(children.size(), v.scenario.formation.ids.size() + 2);
+  EXPECT_EQ(children[0].name, "world");
+  EXPECT_TRUE(has_pair(children[0].argv, "--scenario", a.scenario_file));
+  EXPECT_EQ(children[1].name, "sheepdog");
+  EXPECT_EQ(children[2].name, "sheep-" + std::to_string(v.scenario.formation.ids[0]));
+  for (const Child& c : children) {
+    EXPECT_EQ(c.env, setup.env) << c.name;
+    EXPECT_TRUE(has_pair(c.argv, "--run-id", "r1")) << c.name;
+    EXPECT_TRUE(has_pair(c.argv, "--transport", v.transport.value)) << c.name;
+  }
+  EXPECT_EQ(std::getenv("ROS_DISCOVERY_SERVER"), own_before);  // herd's own environment untouched
+}
+
+TEST(TickStartWatch, SeesOnlyLinesWrittenAfterItsOffsetAndWholeOnes) {
+  const fs::path events = scratch("watch") / "events.log";
+  std::ofstream(events) << "t=0.000 all agents present; tick 0\nt=3.000 end: stopped\n";
+  TickStartWatch watch(events, fs::file_size(events));
+  EXPECT_FALSE(watch.seen());  // the earlier world's line
+  std::ofstream(events, std::ios::app) << "t=3.000 all agents present again; going on";
+  EXPECT_FALSE(watch.seen());  // not yet a whole line
+  std::ofstream(events, std::ios::app) << " at tick 60\n";
+  EXPECT_TRUE(watch.seen());
+}
+
+Child ended(const std::string& name, int status) {
+  Child c;
+  c.name = name;
+  c.status = status;
+  return c;
+}
+
+TEST(JudgeExit, TheWorldEndsTheRunAnAgentFailsItUnlessPlannedOrClean) {
+  const Verdict world = judge_exit(ended("world", 1 << 8), false, false);
+  EXPECT_TRUE(world.world_done);
+  EXPECT_EQ(world.code, 1);
+  EXPECT_TRUE(world.failure.empty());
+  const Verdict killed = judge_exit(ended("world", SIGKILL), false, false);
+  EXPECT_EQ(killed.code, kExitRuntime);
+  EXPECT_NE(killed.failure.find("the world died"), std::string::npos);
+  EXPECT_FALSE(judge_exit(ended("world", SIGKILL), true, true).world_done);
+  EXPECT_NE(judge_exit(ended("sheep-2", SIGKILL), false, false).failure.find("sheep-2 died"), std::string::npos);
+  EXPECT_TRUE(judge_exit(ended("sheep-2", SIGKILL), true, true).failure.empty());
+  EXPECT_TRUE(judge_exit(ended("sheep-2", 0), false, false).failure.empty());
+}
+
+TEST(Validate, RefusesContradictoryFlagsWithExitTwo) {
+  RunOptions o;
+  o.scenario = kOpenField;
+  o.secure = true;
+  o.statistics = true;
+  try {
+    validate(o, RunEnvironment{});
+    FAIL() << "no error";
+  } catch (const RunError& e) {
+    EXPECT_EQ(e.code(), kExitBadInput);
+    EXPECT_NE(std::string(e.what()).find("--statistics"), std::string::npos) << e.what();
+  }
+  o = RunOptions{};
+  o.scenario = "/nonexistent/scenario.yaml";
+  EXPECT_THROW(validate(o, RunEnvironment{}), RunError);
+}
+
+}  // namespace
+}  // namespace herd::cli
