@@ -69,7 +69,7 @@ int export_run(const ExportOptions& o) {
   int status = 0;
   try {
     sup.start({"mcap_export", {node, script.string(), "--in", input.string(), "--out", out.string(), "--rate",
-                               std::to_string(o.rate_hz)}, ""});
+                               std::to_string(o.rate_hz)}, "", {}});
     if (!sup.wait_all(600'000)) sup.stop_all(2000);
     status = sup.children().at("mcap_export").status;
   } catch (const std::exception& e) {

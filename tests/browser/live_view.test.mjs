@@ -15,7 +15,7 @@ await b.page.goto(url[1]);
 await b.page.waitForFunction(() => window.herdView && window.herdView.mode() === "live", null, { timeout: 15000 });
 
 const dir = join(a.work, "run");
-const run = start([a.herd, "run", join(a.source, "scenarios/open_field.yaml"), "--domain", a.domain, "--out", dir,
+const run = start([a.herd, "run", "--transport", "udp", join(a.source, "scenarios/open_field.yaml"), "--domain", a.domain, "--out", dir,
                    "--mode", "lockstep", "--no-plot"]);
 // The page keeps what it showed, frame by frame (window.herdView.history()); polling here as
 // well would see only a few frames of a lockstep run, which is over in seconds.

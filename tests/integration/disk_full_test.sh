@@ -29,7 +29,7 @@ expect_write_failure() {
     > "$out/$name.out" 2> "$out/$name.err"
   local rc=$?
   [ "$rc" -eq 3 ] || fail "$name: exit $rc, expected 3"
-  grep -q "$out/full/$name/[a-z_]*\.[a-z]*: No space left on device" "$out/$name.err" ||
+  grep -q "$out/full/$name/[a-z_.]*: .*No space left on device" "$out/$name.err" ||
     fail "$name: no message names the file that could not be written: $(tail -3 "$out/$name.err")"
   grep -q "goal reached" "$out/$name.out" && fail "$name: reported 'goal reached'"
 }

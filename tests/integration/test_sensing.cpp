@@ -32,7 +32,7 @@ TEST(Sensing, FollowerNeverSeesTheSheepdogAndAColeaderOnlyInside2RF) {
         });
   }
   const std::string dir = fresh_dir("sensing");
-  const Result r = run({bin("herd"), "run", source("scenarios/open_field.yaml"), "--out", dir, "--domain",
+  const Result r = run({bin("herd"), "run", "--transport", "udp", source("scenarios/open_field.yaml"), "--out", dir, "--domain",
                         std::to_string(domain), "--no-plot"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto rows = read_trajectory(dir + "/trajectory.csv");

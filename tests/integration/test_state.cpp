@@ -34,7 +34,7 @@ TEST(StateTopic, BoundedInWallTimeAndEqualToTheTrajectory) {
                                                heard.push_back({now_ns(), s});
                                              });
   const std::string dir = fresh_dir("state_topic");
-  const Result r = run({bin("herd"), "run", source("scenarios/open_field.yaml"), "--out", dir, "--domain",
+  const Result r = run({bin("herd"), "run", "--transport", "udp", source("scenarios/open_field.yaml"), "--out", dir, "--domain",
                         std::to_string(domain), "--mode", "lockstep", "--no-plot"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const RunTrajectory tr = load_run_dir(dir).trajectory;

@@ -78,7 +78,7 @@ TapRun run_with_tap(const std::string& name, int domain, const std::string& qos)
     t.tap_log = read_file(log);
     return t;
   }
-  t.herd = run({bin("herd"), "run", source("scenarios/open_field.yaml"), "--out", t.run_dir, "--domain", d, "--qos",
+  t.herd = run({bin("herd"), "run", "--transport", "udp", source("scenarios/open_field.yaml"), "--out", t.run_dir, "--domain", d, "--qos",
                 qos, "--no-plot"});
   t.tap_exit = wait_for(tap, 30);
   t.tap_log = read_file(log);

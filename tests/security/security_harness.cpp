@@ -16,7 +16,7 @@ namespace herd::test {
 
 Result herd_run(const std::string& scenario, int domain, const std::string& dir, const std::vector<std::string>& extra,
                 double timeout_s) {
-  std::vector<std::string> argv{bin("herd"), "run", scenario, "--out", dir, "--domain", std::to_string(domain),
+  std::vector<std::string> argv{bin("herd"), "run", "--transport", "udp", scenario, "--out", dir, "--domain", std::to_string(domain),
                                 "--no-plot"};
   argv.insert(argv.end(), extra.begin(), extra.end());
   return run(argv, timeout_s);

@@ -83,8 +83,8 @@ TEST(Isolation, TwoRunsAtOnceWithoutDomainTakeTheirOwn) {
   setenv("HERD_DOMAIN_RANGE", "140-145", 1);
   unsetenv("HERD_DOMAIN");
   const std::string a = fresh_dir("iso_two_open_field"), b = fresh_dir("iso_two_corridor");
-  const pid_t pa = spawn({bin("herd"), "run", kOpenField, "--out", a, "--no-plot"}, a + ".log");
-  const pid_t pb = spawn({bin("herd"), "run", source("scenarios/corridor.yaml"), "--out", b, "--no-plot"}, b + ".log");
+  const pid_t pa = spawn({bin("herd"), "run", "--transport", "udp", kOpenField, "--out", a, "--no-plot"}, a + ".log");
+  const pid_t pb = spawn({bin("herd"), "run", "--transport", "udp", source("scenarios/corridor.yaml"), "--out", b, "--no-plot"}, b + ".log");
   const int ca = wait_for(pa, 240), cb = wait_for(pb, 240);
   unsetenv("HERD_DOMAIN_RANGE");
   const std::string la = read_file(a + ".log"), lb = read_file(b + ".log");

@@ -58,7 +58,7 @@ TEST(Security, AParticipantWithoutCredentialsGetsNothingAndChangesNothing) {
   auto& hello = outsider.writer<msg::CommandPubSubType>(dds::kHelloTopic, dds::kNoticeWriter);
 
   const std::string log = dir + "/herd.log";
-  const pid_t herd = spawn({bin("herd"), "run", kOpenField, "--out", dir, "--domain", std::to_string(domain), "--keys",
+  const pid_t herd = spawn({bin("herd"), "run", "--transport", "udp", kOpenField, "--out", dir, "--domain", std::to_string(domain), "--keys",
                             keys, "--no-plot", "--startup-timeout", "90"},
                            log);
   const std::string run_id = run_id_from_log(log, 30);
@@ -120,7 +120,7 @@ TEST(Security, SheepFoursIdentityReadsOnlyItsOwnObservationAndWritesOnlyItsOwnCo
   text.replace(text.find("max_time: 300"), 13, "max_time: 20");
   write_file(scenario, text);
   const int domain = 139;
-  const pid_t herd = spawn({bin("herd"), "run", scenario, "--out", dir + "/run", "--domain", std::to_string(domain),
+  const pid_t herd = spawn({bin("herd"), "run", "--transport", "udp", scenario, "--out", dir + "/run", "--domain", std::to_string(domain),
                             "--keys", keys, "--mode", "realtime", "--no-plot", "--startup-timeout", "90"},
                            dir + "/herd.log");
   // Join once the run is ticking: the probe is a latecomer, as an intruding process would be.
@@ -216,7 +216,7 @@ TEST_P(BadCredentials, ExitThreeNamingTheFile) {
   const std::string file = folder + "/" + c.file;
   for (const auto& argv : std::vector<std::vector<std::string>>{
            {bin("herd-sheep"), "--id", "4", "--keys", keys, "--domain", "134", "--wait", "2"},
-           {bin("herd"), "run", kOpenField, "--keys", keys, "--out", keys + "/run", "--domain", "134", "--no-plot"}}) {
+           {bin("herd"), "run", "--transport", "udp", kOpenField, "--keys", keys, "--out", keys + "/run", "--domain", "134", "--no-plot"}}) {
     const Result r = run(argv, 30);
     EXPECT_EQ(r.exit_code, 3) << argv[0] << ": " << r.output;
     EXPECT_NE(r.output.find(file), std::string::npos) << "expected " << file << " in: " << r.output;
