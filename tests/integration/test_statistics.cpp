@@ -41,7 +41,7 @@ class TopicTap : public fdds::DomainParticipantListener {
 std::set<std::string> topics_seen_during_run(int domain, bool statistics) {
   TopicTap tap(domain);
   const std::string dir = fresh_dir(statistics ? "statistics_on" : "statistics_off");
-  std::vector<std::string> argv{bin("herd"), "run", source("scenarios/corridor.yaml"), "--out", dir, "--domain",
+  std::vector<std::string> argv{bin("herd"), "run", "--transport", "udp", source("scenarios/corridor.yaml"), "--out", dir, "--domain",
                                 std::to_string(domain), "--no-plot"};
   if (statistics) argv.push_back("--statistics");
   const Result r = run(argv);
