@@ -79,6 +79,8 @@ nlohmann::json complete_summary(const fs::path& dir, const Supervisor& sup, cons
     s["reached_goal"] = s.value("reached_goal", false);
     if (!s.contains("end_reason")) s["end_reason"] = out.failure;
   }
+  if (out.code == kExitRuntime && !s.contains("end_reason"))
+    s["end_reason"] = "the world failed before its summary (its log and events.log say why)";
   write_file_atomic((dir / "summary.json").string(), s.dump(2) + "\n");
   return s;
 }

@@ -6,6 +6,7 @@
 #include "../supervisor.hpp"
 
 #include "herd/dds/process.hpp"
+#include "herd/file_io.hpp"
 #include "herd/run_files.hpp"
 #include "herd/scenario.hpp"
 
@@ -60,10 +61,10 @@ int export_run(const ExportOptions& o) {
                                   ": missing: the build runs npm ci there (is npm installed?)");
 
   const fs::path input = fs::temp_directory_path() / ("herd-export-" + std::to_string(getpid()) + ".json");
-  {
-    std::ofstream f(input);
-    f << document;
-    if (!f) return fail(kExitRuntime, "cannot write " + input.string());
+  try {
+    write_file_atomic(input.string(), document);
+  } catch (const WriteError& e) {
+    return fail(kExitRuntime, e.what());
   }
   Supervisor sup;
   int status = 0;
@@ -77,7 +78,7 @@ int export_run(const ExportOptions& o) {
     return fail(kExitRuntime, e.what());
   }
   fs::remove(input);
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+  if (!exited_cleanly(status))
     return fail(kExitRuntime, "the MCAP writer failed (" + describe_status(status) + ")");
   return 0;
 }

@@ -3,6 +3,7 @@
 #include "run_steps.hpp"
 
 #include "herd/dds/process.hpp"
+#include "herd/file_io.hpp"
 
 #include <gtest/gtest.h>
 
@@ -144,6 +145,51 @@ TEST(Validate, RefusesContradictoryFlagsWithExitTwo) {
   o = RunOptions{};
   o.scenario = "/nonexistent/scenario.yaml";
   EXPECT_THROW(validate(o, RunEnvironment{}), RunError);
+}
+
+}  // namespace
+}  // namespace herd::cli
+
+namespace herd::cli {
+namespace {
+
+TEST(CompleteSummary, AddsEveryProcessAndTheCostPerTickToTheWorldsSummary) {
+  const fs::path dir = scratch("summary_ok");
+  std::ofstream(dir / "summary.json") << R"({"scenario": "s", "ticks": 100, "end_reason": "goal reached"})";
+  Supervisor sup;
+  sup.start({"sheep-1", {"/bin/sh", "-c", "exit 0"}, "", {}});
+  ASSERT_TRUE(sup.wait_all(5000));
+  Outcome out;
+  out.code = 0;
+  out.at_tick_start = Supervisor::Usage{0.0, 0};
+  const nlohmann::json s = complete_summary(dir, sup, out);
+  EXPECT_EQ(s["end_reason"], "goal reached");
+  EXPECT_TRUE(s["processes"].contains("sheep-1"));
+  EXPECT_TRUE(s["processes"].contains("herd"));
+  EXPECT_TRUE(s.contains("cpu_per_tick_ms"));
+  EXPECT_FALSE(s.contains("failure"));
+  EXPECT_EQ(read_summary_file(dir), s);  // what it returns is what it wrote
+}
+
+TEST(CompleteSummary, AFailureWithoutAWorldSummarySaysWhyAndExitThree) {
+  const fs::path dir = scratch("summary_failed");
+  Outcome out;
+  out.failure = "herd run failed: something";
+  const nlohmann::json s = complete_summary(dir, Supervisor{}, out);
+  EXPECT_EQ(s["end_reason"], out.failure);
+  EXPECT_EQ(s["exit_code"], kExitRuntime);
+  EXPECT_EQ(s["reached_goal"], false);
+  EXPECT_EQ(read_summary_file(dir)["failure"], out.failure);
+}
+
+TEST(CompleteSummary, AFailedWriteIsAWriteErrorNamingTheFile) {
+  const fs::path dir = scratch("summary_unwritable") / "missing";
+  try {
+    complete_summary(dir, Supervisor{}, Outcome{});
+    FAIL() << "no error";
+  } catch (const WriteError& e) {
+    EXPECT_NE(std::string(e.what()).find((dir / "summary.json").string()), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
