@@ -102,6 +102,8 @@ ValidRun validate(const RunOptions& options, const RunEnvironment& env) {
     bad(e.what());
   }
   ValidRun& v = *loaded;
+  if (!env.transport.empty() && env.transport != dds::kTransportUdp && env.transport != dds::kTransportShm)
+    bad("HERD_TRANSPORT: '" + env.transport + "' is neither udp nor shm");
   v.secure = v.o.secure || !v.o.keys.empty();
   v.transport = v.o.in_process ? Choice{"none", "in-process"}
                                : choose_transport(v.o.transport, env.transport, v.sheep(), v.plan.has_value());

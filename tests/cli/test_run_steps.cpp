@@ -145,6 +145,10 @@ TEST(Validate, RefusesContradictoryFlagsWithExitTwo) {
   o = RunOptions{};
   o.scenario = "/nonexistent/scenario.yaml";
   EXPECT_THROW(validate(o, RunEnvironment{}), RunError);
+  o.scenario = kOpenField;
+  RunEnvironment bad_transport;
+  bad_transport.transport = "tcp";
+  EXPECT_THROW(validate(o, bad_transport), RunError);  // never a silent default
 }
 
 }  // namespace
