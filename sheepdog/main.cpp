@@ -44,7 +44,8 @@ int main(int argc, char** argv) {
       status.phase(static_cast<std::uint8_t>(dog.phase()));
       status.waypoint(static_cast<std::uint32_t>(dog.waypoint()));
       status.event(event);
-      status_writer.write(status);
+      if (!status_writer.write(status))
+        spdlog::warn("DDS refused the sheepdog status '{}' ({}): not sent", event, status_writer.last_failure());
     };
     publish_status(0, "started");
 

@@ -29,6 +29,7 @@ if(HERD_WITH_DDS)
   add_subdirectory(integration)
   add_subdirectory(interop)   # a second DDS vendor (Cyclone DDS) on herd's topics; skipped without it
   add_subdirectory(security)
+  add_subdirectory(dds)      # the DDS glue in one process: nodes, writers, keystore, static endpoints
   add_subdirectory(browser)  # herd view in Chromium, herd export read back (label browser, view)
   # `herd generate` then `herd check`, and its refusals: the herd binary alone, no DDS traffic.
   add_test(NAME generate_cli

@@ -52,10 +52,10 @@ TEST(Isolation, AForgedCommandWriterIsIgnoredAndCounted) {
         c.velocity(v);
         std::lock_guard<std::mutex> lock(write_mutex);
         c.agent(0);
-        dog.write(c);
+        const bool as_dog = dog.write(c);
         c.agent(3);  // on sheep 2's topic, in sheep 3's name
-        sheep2.write(c);
-        ++forged;
+        const bool as_sheep = sheep2.write(c);
+        if (as_dog && as_sheep) ++forged;  // the world can ignore only what was sent
       });
   const Result r = herd_run(kOpenField, domain, dir);
   ASSERT_EQ(r.exit_code, 0) << r.output;

@@ -76,9 +76,10 @@ TEST(Security, AParticipantWithoutCredentialsGetsNothingAndChangesNothing) {
       for (int id = 0; id <= 4; ++id) {
         c.agent(id);
         c.tick(dds::kHelloTick);
-        hello.write(c);
+        // A refused write is only a sample fewer in the spray: the test counts what the world ignored.
+        (void)hello.write(c);
         c.tick(k % 6000);
-        forged[id]->write(c);
+        (void)forged[id]->write(c);
         matched = std::max(matched, forged[id]->matched().current());
       }
       std::this_thread::sleep_for(10ms);

@@ -112,14 +112,14 @@ void AgentSession::start(Answer answer) {
   command_.agent(agent_id_);
   command_writer_ = &node_.writer<msg::CommandPubSubType>(command_topic(agent_id_), node_.per_tick(kCommandWriter));
   hello_writer_ = &node_.writer<msg::CommandPubSubType>(kHelloTopic, kNoticeWriter);
-  observation_reader_ = &node_.reader<msg::ObservationPubSubType>(
-      observation_topic(agent_id_), node_.per_tick(kObservationReader),
-      [this](msg::Observation& o, const fdds::SampleInfo&) { on_observation(o); });
   // A new observation writer after the first observation is a new world (one restarted from its
   // checkpoint, with the same run id): it waits for this agent's hello before it ticks on.
-  observation_reader_->on_matched = [this](int, int change) {
-    if (change > 0 && observed_) rehello_ = true;
-  };
+  observation_reader_ = &node_.reader<msg::ObservationPubSubType>(
+      observation_topic(agent_id_), node_.per_tick(kObservationReader),
+      [this](msg::Observation& o, const fdds::SampleInfo&) { on_observation(o); },
+      [this](int, int change) {
+        if (change > 0 && observed_) rehello_ = true;
+      });
 }
 
 void AgentSession::on_observation(const msg::Observation& obs) {
@@ -127,7 +127,7 @@ void AgentSession::on_observation(const msg::Observation& obs) {
   const std::int64_t received = now_ns();
   if (!observed_.exchange(true)) arm_message_faults();
   command_.tick(obs.tick());
-  command_.seq(++seq_);
+  command_.seq(seq_ + 1);
   command_.observations_received(++observations_received_);
   if (last_observation_seq_ != 0 && obs.seq() > last_observation_seq_ + 1)
     observations_lost_ += obs.seq() - last_observation_seq_ - 1;
@@ -137,7 +137,19 @@ void AgentSession::on_observation(const msg::Observation& obs) {
   command_.agent_recv_ns(received);
   answer_(obs, command_);
   command_.agent_sent_ns(now_ns());
-  command_writer_->write(command_);
+  // seq numbers the commands DDS took: a refused one leaves no gap that the world would count as
+  // lost on the network; it is a missed deadline there, and counted and logged here.
+  if (command_writer_->write(command_))
+    ++seq_;
+  else
+    note_unsent(obs.tick());
+}
+
+void AgentSession::note_unsent(std::uint64_t tick) {
+  const std::uint64_t n = command_writer_->failures();
+  if (n == 1 || n % 100 == 0)
+    spdlog::warn("tick {}: DDS refused the command ({}): not sent; {} refused so far", tick,
+                 command_writer_->last_failure(), n);
 }
 
 int AgentSession::serve() {
@@ -177,8 +189,10 @@ int AgentSession::serve() {
       hello.agent(agent_id_);
       hello.tick(kHelloTick);
       hello.agent_sent_ns(now_ns());
-      hello_writer_->write(hello);
-      hello_said_ = true;
+      if (hello_writer_->write(hello))
+        hello_said_ = true;
+      else  // said again at the next interval
+        spdlog::warn("DDS refused the hello ({}); saying it again", hello_writer_->last_failure());
       last_hello = std::chrono::steady_clock::now();
     }
     // This thread only says hello and watches for the end: a hundred agents polling at 200 Hz
@@ -189,6 +203,8 @@ int AgentSession::serve() {
     else
       std::this_thread::sleep_for(observed_ ? 100ms : 20ms);
   }
+  if (const std::uint64_t n = command_writer_->failures())
+    spdlog::warn("{} commands were refused by DDS and never sent (not network loss)", n);
   return kExitGoalReached;
 }
 

@@ -30,12 +30,36 @@ std::string profiles_file() {
   return (exe.parent_path().parent_path() / "share" / "herd" / "herd_profiles.xml").string();
 }
 
-void MatchCounter::update(int current) {
+std::string return_code_name(int code) {
+  using R = ReturnCode_t;
+  switch (code) {
+    case R::RETCODE_OK: return "ok";
+    case R::RETCODE_TIMEOUT: return "timeout (the history stayed full past the blocking time)";
+    case R::RETCODE_OUT_OF_RESOURCES: return "out of resources";
+    case R::RETCODE_NOT_ENABLED: return "writer not enabled";
+    case R::RETCODE_PRECONDITION_NOT_MET: return "precondition not met";
+    case R::RETCODE_BAD_PARAMETER: return "bad parameter";
+    case R::RETCODE_ALREADY_DELETED: return "writer already deleted";
+    case R::RETCODE_NOT_ALLOWED_BY_SECURITY: return "not allowed by DDS Security";
+    default: return "DDS error " + std::to_string(code);
+  }
+}
+
+void MatchCounter::update(int current, const fdds::InstanceHandle_t& peer, int change) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     current_ = current;
+    const ParticipantPrefix prefix = eprosima::fastrtps::rtps::iHandle2GUID(peer).guidPrefix;
+    if (change > 0) peers_.insert(prefix);
+    if (change < 0)
+      if (auto it = peers_.find(prefix); it != peers_.end()) peers_.erase(it);
   }
   cv_.notify_all();
+}
+
+bool MatchCounter::matched_with(const ParticipantPrefix& prefix) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return peers_.count(prefix) > 0;
 }
 
 bool MatchCounter::wait_for(int n, std::chrono::milliseconds timeout) const {
@@ -125,15 +149,24 @@ Node::Node(int domain, const std::string& name, const NodeOptions& options) : op
   }
   participant_ = factory->create_participant(domain, qos, discovery_.get(), fdds::StatusMask::none());
   if (!participant_) throw DdsError("cannot create a DDS participant on domain " + std::to_string(domain));
+  // A constructor that throws runs no destructor: whatever fails from here on must not leave a
+  // participant announcing itself on the domain for the rest of the process.
+  try {
+    open_entities();
+  } catch (...) {
+    close();
+    throw;
+  }
+}
+
+void Node::open_entities() {
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (!publisher_ || !subscriber_) throw DdsError("cannot create a DDS publisher/subscriber");
   fdds::DataWriterQos probe;
-  if (publisher_->get_datawriter_qos_from_profile(per_tick(kObservationWriter), probe) != ReturnCode_t::RETCODE_OK) {
-    close();
+  if (publisher_->get_datawriter_qos_from_profile(per_tick(kObservationWriter), probe) != ReturnCode_t::RETCODE_OK)
     throw DdsError("QoS set '" + options_.qos + "' is not in " + profiles_file() + " (no profile '" +
                    per_tick(kObservationWriter) + "')");
-  }
 }
 
 Node::~Node() { close(); }
@@ -161,6 +194,9 @@ void disable_statistics_writers(fdds::DomainParticipant* participant) {
 
 void Node::close() {
   if (!participant_) return;
+  publisher_ = nullptr;
+  subscriber_ = nullptr;
+  topics_.clear();
   disable_statistics_writers(participant_);
   participant_->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);

@@ -57,6 +57,7 @@ class AgentSession {
 
  private:
   void on_observation(const msg::Observation& obs);
+  void note_unsent(std::uint64_t tick);
 
   int agent_id_;
   std::string name_;

@@ -18,8 +18,10 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <cstdint>
 #include <functional>
 #include <map>
+#include <set>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -42,35 +44,62 @@ std::string profiles_file();
 /// Loads the profiles file into Fast DDS once per process. Throws DdsError.
 void load_profiles();
 
-/// Counts matches and lets a thread wait for them; shared by writers and readers.
+/// The GUID prefix that names a participant on the wire.
+using ParticipantPrefix = eprosima::fastrtps::rtps::GuidPrefix_t;
+
+/// Counts matches and lets a thread wait for them; shared by writers and readers. Knows which
+/// participants the matched endpoints belong to.
 class MatchCounter {
  public:
-  void update(int current);
+  /// `peer`: the endpoint that matched (change > 0) or left (change < 0).
+  void update(int current, const fdds::InstanceHandle_t& peer = {}, int change = 0);
   int current() const { return current_.load(); }
   /// Waits until at least n peers are matched; false on timeout.
   bool wait_for(int n, std::chrono::milliseconds timeout) const;
+  /// Whether an endpoint of the participant `prefix` is matched now.
+  bool matched_with(const ParticipantPrefix& prefix) const;
 
  private:
   std::atomic<int> current_{0};
   mutable std::mutex mutex_;
   mutable std::condition_variable cv_;
+  std::multiset<ParticipantPrefix> peers_;
 };
+
+/// "timeout", "out of resources", ...: why DDS refused a write.
+std::string return_code_name(int code);
 
 template <class T>
 class Writer : public fdds::DataWriterListener {
  public:
-  bool write(const T& sample) { return writer_->write(const_cast<T*>(&sample)); }
+  /// Hands `sample` to DDS; false when DDS refused it (its history full past the blocking time,
+  /// out of resources, not enabled). A refused sample was never sent: a caller that numbers its
+  /// samples gives the number to the next one, so that receivers, who count gaps as losses on
+  /// the network, never count it as lost. failures() and last_failure() tell them apart.
+  [[nodiscard]] bool write(const T& sample) {
+    const auto rc = writer_->write(const_cast<T*>(&sample), fdds::HANDLE_NIL);
+    if (rc == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) return true;
+    last_failure_ = static_cast<int>(rc());
+    failures_.fetch_add(1);
+    return false;
+  }
+  /// Writes DDS refused since this writer was made.
+  std::uint64_t failures() const { return failures_.load(); }
+  /// Why the last refused write was refused ("" before any).
+  std::string last_failure() const { return failures() ? return_code_name(last_failure_.load()) : ""; }
   const MatchCounter& matched() const { return matched_; }
   fdds::DataWriter* raw() { return writer_; }
 
   void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& s) override {
-    matched_.update(s.current_count);
+    matched_.update(s.current_count, s.last_subscription_handle, s.current_count_change);
   }
 
  private:
   friend class Node;
   fdds::DataWriter* writer_ = nullptr;
   MatchCounter matched_;
+  std::atomic<std::uint64_t> failures_{0};
+  std::atomic<int> last_failure_{0};
 };
 
 template <class T>
@@ -87,14 +116,17 @@ class Reader : public fdds::DataReaderListener {
   }
   void on_subscription_matched(fdds::DataReader*,
                                const fdds::SubscriptionMatchedStatus& s) override {
-    matched_.update(s.current_count);
+    matched_.update(s.current_count, s.last_publication_handle, s.current_count_change);
     if (on_matched) on_matched(s.current_count, s.current_count_change);
   }
 
+  using MatchCallback = std::function<void(int current, int change)>;
   /// Runs on a DDS thread when a writer matches (change > 0) or leaves (change < 0): a writer
-  /// leaves when its participant closes or its participant lease runs out. Set it right after
-  /// creation.
-  std::function<void(int current, int change)> on_matched;
+  /// leaves when its participant closes or its participant lease runs out. Pass it to
+  /// Node::reader: the reader is enabled as it is made, and a DDS thread may call this while an
+  /// assignment after creation is still writing it (and a match made meanwhile goes unseen).
+  /// Assigning it after creation is kept for old callers only.
+  MatchCallback on_matched;
 
  private:
   using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
@@ -145,13 +177,16 @@ class Node {
     return ref;
   }
 
-  /// `callback` runs on a DDS thread for every valid sample.
+  /// `callback` runs on a DDS thread for every valid sample, `on_matched` (optional) on every
+  /// match and unmatch (Reader::on_matched); both are in place before the reader exists.
   template <class PubSubType>
   Reader<typename PubSubType::type>& reader(
       const std::string& topic, const std::string& profile,
-      typename Reader<typename PubSubType::type>::Callback callback) {
+      typename Reader<typename PubSubType::type>::Callback callback,
+      typename Reader<typename PubSubType::type>::MatchCallback on_matched = {}) {
     auto r = std::make_unique<Reader<typename PubSubType::type>>();
     r->callback_ = std::move(callback);
+    r->on_matched = std::move(on_matched);
     r->reader_ = make_reader(topic_for<PubSubType>(topic), profile, r.get());
     auto& ref = *r;
     listeners_.push_back(std::move(r));
@@ -170,6 +205,7 @@ class Node {
     fdds::TypeSupport type(new PubSubType());
     return topic(name, type);
   }
+  void open_entities();  // publisher, subscriber, the QoS set's check; throws DdsError
   fdds::Topic* topic(const std::string& name, fdds::TypeSupport type);
   fdds::DataWriter* make_writer(fdds::Topic* t, const std::string& profile,
                                 fdds::DataWriterListener* l);

@@ -1,0 +1,101 @@
+// Node, Writer and Reader (common/dds node.hpp) over real Fast DDS in one process: callbacks in
+// place before a reader exists, no participant left behind by a failed constructor, refused
+// writes counted apart from sent ones. Domains 170-172.
+#include "herd/dds/node.hpp"
+#include "herd/dds/topics.hpp"
+
+#include "herdPubSubTypes.h"
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <thread>
+
+namespace herd::dds {
+namespace {
+
+using namespace std::chrono_literals;
+
+class NodeTest : public ::testing::Test {
+ protected:
+  void SetUp() override { setenv("HERD_PROFILES", HERD_PROFILES_FILE, 0); }
+};
+
+bool eventually(const std::function<bool()>& done, std::chrono::milliseconds within = 3s) {
+  const auto deadline = std::chrono::steady_clock::now() + within;
+  while (!done() && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(10ms);
+  return done();
+}
+
+// A writer of the same participant is matched while the reader is being made: a callback
+// assigned after creation would miss that match (and race the DDS thread that calls it).
+TEST_F(NodeTest, AMatchCallbackGivenToReaderSeesTheMatchMadeAsTheReaderIsCreated) {
+  Node node(170, "herd-test-match");
+  node.writer<msg::ClockPubSubType>(kClockTopic, kClockWriter);
+  std::atomic<int> matches{0};
+  node.reader<msg::ClockPubSubType>(
+      kClockTopic, kClockReader, [](msg::Clock&, const fdds::SampleInfo&) {},
+      [&](int, int change) {
+        if (change > 0) ++matches;
+      });
+  EXPECT_TRUE(eventually([&] { return matches.load() >= 1; })) << "the reader's first match went unseen";
+}
+
+// The QoS set is checked after the participant exists: the failure must delete it.
+TEST_F(NodeTest, AConstructorThatThrowsLeavesNoParticipantBehind) {
+  NodeOptions options;
+  options.qos = "no_such_qos_set";
+  EXPECT_THROW(Node(171, "herd-test-throw", options), DdsError);
+  EXPECT_EQ(fdds::DomainParticipantFactory::get_instance()->lookup_participant(171), nullptr)
+      << "the participant of a Node whose constructor threw is still on the domain";
+}
+
+// Writer profile whose history holds one sample and waits for nothing when full.
+const char* kBlockingProfiles = R"(<?xml version="1.0" encoding="UTF-8" ?>
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles"><profiles>
+  <data_writer profile_name="test_full_writer">
+    <topic><historyQos><kind>KEEP_ALL</kind></historyQos>
+      <resourceLimitsQos><max_samples>1</max_samples><max_instances>1</max_instances>
+        <max_samples_per_instance>1</max_samples_per_instance></resourceLimitsQos></topic>
+    <qos><reliability><kind>RELIABLE</kind><max_blocking_time><sec>0</sec><nanosec>10000000</nanosec></max_blocking_time></reliability>
+      <durability><kind>VOLATILE</kind></durability></qos>
+  </data_writer>
+</profiles></dds>)";
+
+// A reliable reader that keeps one sample and is never read holds back its acknowledgement of
+// the next: the writer's one-sample history stays full and DDS refuses the write.
+TEST_F(NodeTest, AWriteDdsRefusesIsReportedAndCounted) {
+  load_profiles();
+  ASSERT_EQ(fdds::DomainParticipantFactory::get_instance()->load_XML_profiles_string(kBlockingProfiles,
+                                                                                      std::strlen(kBlockingProfiles)),
+            eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
+  Node node(172, "herd-test-refused");
+  auto& writer = node.writer<msg::ClockPubSubType>(kClockTopic, "test_full_writer");
+  fdds::Subscriber* sub = node.participant()->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  fdds::DataReaderQos rq;
+  rq.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  rq.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+  rq.resource_limits().max_samples = 1;
+  rq.resource_limits().max_instances = 1;
+  rq.resource_limits().max_samples_per_instance = 1;
+  ASSERT_NE(sub->create_datareader(writer.raw()->get_topic(), rq), nullptr);
+  ASSERT_TRUE(writer.matched().wait_for(1, 3s));
+  EXPECT_EQ(writer.failures(), 0u);
+  EXPECT_EQ(writer.last_failure(), "");
+  msg::Clock c;
+  int refused = 0;
+  for (int i = 0; i < 5; ++i) {
+    c.tick(i);
+    if (!writer.write(c)) ++refused;
+  }
+  EXPECT_GE(refused, 1) << "no write was refused: the test's premise does not hold";
+  EXPECT_EQ(writer.failures(), static_cast<std::uint64_t>(refused));
+  EXPECT_NE(writer.last_failure().find("timeout"), std::string::npos) << writer.last_failure();
+}
+
+}  // namespace
+}  // namespace herd::dds
