@@ -2,6 +2,7 @@
 # process over real Fast DDS, the keystore's files, the static endpoint file. DDS domains 170-179.
 add_executable(herd_dds_tests
   test_node.cpp
+  test_keystore.cpp
 )
 target_link_libraries(herd_dds_tests PRIVATE herd_dds GTest::gtest_main)
 target_compile_definitions(herd_dds_tests PRIVATE

@@ -11,11 +11,17 @@
 #include <openssl/pkcs7.h>
 #include <openssl/x509v3.h>
 
+#include "herd/file_io.hpp"
+
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <ctime>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <sstream>
 
@@ -96,14 +102,40 @@ Cert make_cert(const std::string& common_name, EVP_PKEY* key, const Authority* i
   return c;
 }
 
-void write_file(const fs::path& path, const std::string& text, bool secret = false) {
-  std::ofstream out(path, std::ios::trunc);
-  if (!out) throw KeystoreError(path.string() + ": cannot write");
-  out << text;
-  out.close();
-  if (!out) throw KeystoreError(path.string() + ": cannot write");
-  if (secret) chmod(path.c_str(), 0600);
+/// A private key: born 0600 in a file of its own (O_EXCL, so never an older file another user
+/// can open, nor the inode of the key it replaces), every byte checked, renamed into place.
+void write_secret(const fs::path& path, const std::string& text) {
+  const std::string tmp = path.string() + ".tmp";
+  if (::unlink(tmp.c_str()) != 0 && errno != ENOENT) throw WriteError(tmp, std::string("cannot remove: ") + std::strerror(errno));
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+  if (fd < 0) throw WriteError(tmp, std::string("cannot create: ") + std::strerror(errno));
+  auto fail = [&](const char* what) {
+    const int err = errno;
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    throw WriteError(tmp, std::string(what) + ": " + (err ? std::strerror(err) : "short write"));
+  };
+  // The umask can only take bits from 0600; fchmod gives back an owner bit a strict one took.
+  if (::fchmod(fd, 0600) != 0) fail("cannot set mode 0600");
+  for (std::size_t done = 0; done < text.size();) {
+    errno = 0;
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) fail("write failed");
+    done += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0) fail("write failed");
+  if (::close(fd) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw WriteError(tmp, std::string("write failed: ") + std::strerror(err));
+  }
+  if (::rename(tmp.c_str(), path.c_str()) != 0)
+    throw WriteError(path.string(), "cannot rename " + tmp + " to it: " + std::strerror(errno));
 }
+
+/// A public file (certificate, governance, permissions): checked like every other write.
+void write_public(const fs::path& path, const std::string& text) { write_file_atomic(path.string(), text); }
 
 std::string to_pem(X509* cert) {
   Bio b(BIO_new(BIO_s_mem()));
@@ -154,8 +186,8 @@ Authority make_authority(const fs::path& dir, const char* name, const std::strin
   Authority a;
   a.key = new_key();
   a.cert = make_cert(common_name, a.key.get(), nullptr, v);
-  write_file(dir / "private" / (std::string(name) + ".key.pem"), to_pem(a.key.get()), true);
-  write_file(dir / "public" / (std::string(name) + ".cert.pem"), to_pem(a.cert.get()));
+  write_secret(dir / "private" / (std::string(name) + ".key.pem"), to_pem(a.key.get()));
+  write_public(dir / "public" / (std::string(name) + ".cert.pem"), to_pem(a.cert.get()));
   return a;
 }
 
@@ -188,31 +220,30 @@ void issue_identity(const std::string& dir, const Grant& grant, const Validity& 
   make_dirs(f.dir);
   Key key = new_key();
   Cert cert = make_cert(grant.name, key.get(), &identity_ca, validity);
-  write_file(f.private_key(), to_pem(key.get()), true);
-  write_file(f.certificate(), to_pem(cert.get()));
-  write_file(f.identity_ca(), to_pem(identity_ca.cert.get()));
-  write_file(f.permissions_ca(), to_pem(permissions_ca.cert.get()));
+  write_secret(f.private_key(), to_pem(key.get()));
+  write_public(f.certificate(), to_pem(cert.get()));
+  write_public(f.identity_ca(), to_pem(identity_ca.cert.get()));
+  write_public(f.permissions_ca(), to_pem(permissions_ca.cert.get()));
   const std::string permissions =
       permissions_xml(grant, rfc2253_subject(cert.get()), {grant_time(validity.from_s), grant_time(validity.to_s)});
-  write_file(f.dir + "/permissions.xml", permissions);
-  write_file(f.permissions(), smime_sign(permissions, permissions_ca));
-  std::error_code ec;
-  fs::copy_file(fs::path(dir) / "public" / "governance.p7s", f.governance(), fs::copy_options::overwrite_existing, ec);
-  if (ec) throw KeystoreError(f.governance() + ": cannot write: " + ec.message());
+  write_public(f.dir + "/permissions.xml", permissions);
+  write_public(f.permissions(), smime_sign(permissions, permissions_ca));
+  copy_file_checked((fs::path(dir) / "public" / "governance.p7s").string(), f.governance());
 }
 
 void make_keystore(const std::string& dir, const std::vector<Grant>& grants, const Validity& validity) {
   const fs::path root(dir);
   make_dirs(root / "private");
   make_dirs(root / "public");
-  chmod((root / "private").c_str(), 0700);
+  if (::chmod((root / "private").c_str(), 0700) != 0)
+    throw KeystoreError((root / "private").string() + ": cannot set mode 0700: " + std::strerror(errno));
   // The CAs outlive the identities they issue: a renewed identity needs no new CA.
   Validity ca_validity{validity.from_s, std::max(validity.to_s, 10L * 365 * 24 * 3600)};
   make_authority(root, kIdentityCa, "herd identity CA", ca_validity);
   const Authority permissions_ca = make_authority(root, kPermissionsCa, "herd permissions CA", ca_validity);
   const std::string governance = governance_xml();
-  write_file(root / "public" / "governance.xml", governance);
-  write_file(root / "public" / "governance.p7s", smime_sign(governance, permissions_ca));
+  write_public(root / "public" / "governance.xml", governance);
+  write_public(root / "public" / "governance.p7s", smime_sign(governance, permissions_ca));
   for (const Grant& g : grants) issue_identity(dir, g, validity);
 }
 

@@ -39,11 +39,12 @@ IdentityFiles identity_files(const std::string& keystore, const std::string& nam
 
 /// Makes `dir`: private/ (the two CA keys: keep them off the hosts that run herd), public/ (the
 /// CA certificates and the governance, plain and signed), and one identity folder per grant.
-/// Throws KeystoreError.
+/// Every private key is created mode 0600 and was never readable by anyone else. Throws
+/// KeystoreError, or herd::WriteError (herd/file_io.hpp) for a file that cannot be written whole.
 void make_keystore(const std::string& dir, const std::vector<Grant>& grants, const Validity& validity = {});
 
 /// (Re)issues one identity in an existing keystore with the CAs in dir/private and dir/public.
-/// Throws KeystoreError.
+/// A new key replaces the old file; it is never written into it. Throws as make_keystore.
 void issue_identity(const std::string& dir, const Grant& grant, const Validity& validity = {});
 
 }  // namespace herd::dds
