@@ -4,24 +4,47 @@
 
 #include "herd/dds/topics.hpp"
 
-#include "herdPubSubTypes.h"
+#include <thread>
 
 namespace herd::world {
 
 RunGuard::RunGuard(dds::Node& node, std::string run_id) : run_id_(std::move(run_id)) {
-  node.reader<msg::ScenarioAnnouncementPubSubType>(
-      dds::kScenarioTopic, dds::kDurableReader, [this](msg::ScenarioAnnouncement& a, const dds::fdds::SampleInfo&) {
+  reader_ = &node.reader<msg::ScenarioAnnouncementPubSubType>(
+      dds::kScenarioTopic, dds::kDurableReader, [this](msg::ScenarioAnnouncement& a, const dds::fdds::SampleInfo& info) {
         if (a.run_id() == run_id_) return;
         std::lock_guard<std::mutex> lock(mutex_);
-        if (!rival_)
-          rival_ = "another run (id " + a.run_id() + ", scenario from " + a.source() +
-                   ") is announcing on this domain; exiting instead of serving both";
+        if (rival_) return;
+        rival_ = "another run (id " + a.run_id() + ", scenario from " + a.source() +
+                 ") is announcing on this domain; exiting instead of serving both";
+        rival_participant_ = info.sample_identity.writer_guid().guidPrefix;
       });
 }
 
 std::optional<std::string> RunGuard::rival() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return rival_;
+}
+
+bool RunGuard::tell_rival(dds::Writer<msg::ScenarioAnnouncement>& announcer, std::chrono::milliseconds timeout) const {
+  using Clock = std::chrono::steady_clock;
+  dds::ParticipantPrefix rival;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!rival_) return true;
+    rival = rival_participant_;
+  }
+  const auto deadline = Clock::now() + timeout;
+  while (Clock::now() < deadline) {
+    if (announcer.matched().matched_with(rival)) {
+      // Reliable and transient-local: acknowledged means the rival's guard has the announcement.
+      const auto left = std::chrono::duration<double>(deadline - Clock::now()).count();
+      return announcer.raw()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(std::max(left, 0.0))) ==
+             eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+    }
+    if (!reader_->matched().matched_with(rival)) return true;  // its writer left: the rival is gone
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return false;
 }
 
 }  // namespace herd::world

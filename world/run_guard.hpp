@@ -4,6 +4,9 @@
 
 #include "herd/dds/node.hpp"
 
+#include "herdPubSubTypes.h"
+
+#include <chrono>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -19,10 +22,19 @@ class RunGuard {
   /// once one did.
   std::optional<std::string> rival() const;
 
+  /// Before leaving for a rival: waits, at most `timeout`, until the rival's world has matched
+  /// `announcer` (this world's scenario writer, which has just announced) and acknowledged the
+  /// announcement, or has left the domain. Either world may be the first to hear of the other,
+  /// and a world that left at once would leave the other serving a domain it shares; this way
+  /// both learn of each other. False on timeout (the rival may not know of this run).
+  bool tell_rival(dds::Writer<msg::ScenarioAnnouncement>& announcer, std::chrono::milliseconds timeout) const;
+
  private:
   const std::string run_id_;
+  dds::Reader<msg::ScenarioAnnouncement>* reader_ = nullptr;
   mutable std::mutex mutex_;
   std::optional<std::string> rival_;
+  dds::ParticipantPrefix rival_participant_;
 };
 
 }  // namespace herd::world

@@ -376,6 +376,8 @@ void WorldApp::handle_notices() {
 int WorldApp::leave_for(const std::string& rival) {
   spdlog::error("{}", rival);
   announce();  // once more, so that the other world learns of this run too, and leaves as well
+  if (!guard_.tell_rival(*scenario_writer_, std::chrono::seconds(5)))
+    spdlog::warn("the other run's world did not acknowledge this run's announcement within 5 s");
   return finish(rival, kExitRuntime, false);
 }
 
