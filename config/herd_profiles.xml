@@ -9,6 +9,10 @@
      - herd_discovery_server: the discovery server `herd run` starts for large formations; its
        address (127.0.0.1 and a free port) is set at run time and handed to the other
        participants through ROS_DISCOVERY_SERVER, Fast DDS's own variable.
+     - static endpoint discovery (--discovery static): the participant profiles above with
+       Fast DDS's STATIC endpoint discovery instead of SIMPLE, set in code (common/dds node.cpp)
+       since the run's endpoint file (herd-static-endpoints) is known only at run time; each
+       endpoint's reliability and durability in that file come from the profiles below.
      - per-tick topics (observations, commands): one set of profiles per QoS set, chosen with
        the qos option of herd run and of each process: reliable (default below 16 sheep),
        reliable_large (herd run's default from 16 sheep) and best_effort.

@@ -10,6 +10,7 @@ add_library(herd_dds STATIC
   src/grants.cpp
   src/keystore.cpp
   src/security.cpp
+  src/static_endpoints.cpp
 )
 # DDS Security: certificates and signed documents made and checked with OpenSSL (libcrypto),
 # the library Fast DDS's own security plugins use.
@@ -20,3 +21,8 @@ target_link_libraries(herd_dds PUBLIC herd_core herd_msgs fastrtps fastcdr spdlo
 # The profiles file travels beside the binaries: build/share/herd/herd_profiles.xml.
 configure_file(${PROJECT_SOURCE_DIR}/config/herd_profiles.xml
                ${CMAKE_BINARY_DIR}/share/herd/herd_profiles.xml COPYONLY)
+
+# herd-static-endpoints: the static endpoint file of a run, for processes started with
+# --discovery static (docs/static-discovery.md).
+add_executable(herd-static-endpoints tools/static_endpoints_main.cpp)
+target_link_libraries(herd-static-endpoints PRIVATE herd_dds)

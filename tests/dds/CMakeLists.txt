@@ -3,8 +3,9 @@
 add_executable(herd_dds_tests
   test_node.cpp
   test_keystore.cpp
+  test_static_endpoints.cpp
 )
-target_link_libraries(herd_dds_tests PRIVATE herd_dds GTest::gtest_main)
+target_link_libraries(herd_dds_tests PRIVATE herd_dds tinyxml2 GTest::gtest_main)
 target_compile_definitions(herd_dds_tests PRIVATE
   HERD_PROFILES_FILE="${CMAKE_BINARY_DIR}/share/herd/herd_profiles.xml"
   HERD_TEST_RUNS="${CMAKE_BINARY_DIR}/test-runs/dds")

@@ -123,6 +123,22 @@ void install_fault_transport(fdds::DomainParticipantQos& qos, const NodeOptions&
   qos.transport().use_builtin_transports = false;
 }
 
+/// SIMPLE participant discovery, endpoints from the file: no endpoint announcements at all.
+void use_static_endpoints(fdds::DomainParticipantQos& qos, const NodeOptions& options) {
+  if (options.static_endpoints.empty())
+    throw DdsError("static discovery needs the static endpoint file (--static-endpoints)");
+  if (!fs::exists(options.static_endpoints))
+    throw DdsError("the static endpoint file " + options.static_endpoints + " does not exist");
+  if (!options.keys.empty()) throw DdsError("static discovery does not work with DDS Security");
+  auto& d = qos.wire_protocol().builtin.discovery_config;
+  d.use_SIMPLE_EndpointDiscoveryProtocol = false;
+  d.use_STATIC_EndpointDiscoveryProtocol = true;
+  d.static_edp_xml_config(("file://" + fs::absolute(options.static_endpoints).string()).c_str());
+  // "EDS_WA_16" instead of "eProsimaEDPStatic_Writer_ALIVE_ID_16": the world announces some
+  // 400 endpoints of a 100-sheep run in its participant announcement.
+  qos.properties().properties().emplace_back("dds.discovery.static_edp.exchange_format", "v1_Reduced");
+}
+
 }  // namespace
 
 std::string Node::process_of(const std::string& participant_name) {
@@ -141,6 +157,9 @@ Node::Node(int domain, const std::string& name, const NodeOptions& options) : op
   if (factory->get_participant_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
     throw DdsError("profile '" + profile + "' is missing from " + profiles_file());
   qos.name(name);
+  if (options_.discovery == kDiscoveryStatic) use_static_endpoints(qos, options_);
+  else if (options_.discovery != kDiscoverySimple)
+    throw DdsError("discovery '" + options_.discovery + "' is neither " + kDiscoverySimple + " nor " + kDiscoveryStatic);
   if (!options_.keys.empty()) add_security(qos, identity_files(options_.keys, options_.process));
   if (options_.faults) {
     auto peers = std::make_shared<PeerRegistry>();
@@ -212,16 +231,42 @@ fdds::Topic* Node::topic(const std::string& name, fdds::TypeSupport type) {
   return t;
 }
 
+void Node::set_user_id(fdds::Topic* t, bool writer, int16_t& user_defined_id) const {
+  const int id = endpoint_user_id(t->get_name(), writer);
+  if (id == 0)
+    throw DdsError("topic " + t->get_name() + " is not in the topic table (topics.hpp): static discovery " +
+                   "cannot declare its " + (writer ? "writers" : "readers"));
+  user_defined_id = static_cast<int16_t>(id);
+}
+
 fdds::DataWriter* Node::make_writer(fdds::Topic* t, const std::string& profile,
                                     fdds::DataWriterListener* l) {
-  fdds::DataWriter* w = publisher_->create_datawriter_with_profile(t, profile, l);
+  fdds::DataWriter* w = nullptr;
+  if (options_.discovery == kDiscoveryStatic) {
+    fdds::DataWriterQos qos;
+    if (publisher_->get_datawriter_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
+      throw DdsError("no writer profile '" + profile + "' in " + profiles_file());
+    set_user_id(t, true, qos.endpoint().user_defined_id);
+    w = publisher_->create_datawriter(t, qos, l);
+  } else {
+    w = publisher_->create_datawriter_with_profile(t, profile, l);
+  }
   if (!w) throw DdsError("cannot create a writer on " + t->get_name() + " with profile '" + profile + "'");
   return w;
 }
 
 fdds::DataReader* Node::make_reader(fdds::Topic* t, const std::string& profile,
                                     fdds::DataReaderListener* l) {
-  fdds::DataReader* r = subscriber_->create_datareader_with_profile(t, profile, l);
+  fdds::DataReader* r = nullptr;
+  if (options_.discovery == kDiscoveryStatic) {
+    fdds::DataReaderQos qos;
+    if (subscriber_->get_datareader_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
+      throw DdsError("no reader profile '" + profile + "' in " + profiles_file());
+    set_user_id(t, false, qos.endpoint().user_defined_id);
+    r = subscriber_->create_datareader(t, qos, l);
+  } else {
+    r = subscriber_->create_datareader_with_profile(t, profile, l);
+  }
   if (!r) throw DdsError("cannot create a reader on " + t->get_name() + " with profile '" + profile + "'");
   return r;
 }

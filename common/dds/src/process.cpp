@@ -38,6 +38,12 @@ void add_common_options(CLI::App& app, CommonOptions& options) {
                  "keystore directory made by `herd keys`: DDS Security with the identity DIR/<process>/ "
                  "(also: HERD_KEYS)");
   app.add_option("--run-id", options.run_id, "serve only this run (herd run passes it)");
+  app.add_option("--discovery", options.discovery,
+                 "simple (default) or static: participants found as with simple, their endpoints read "
+                 "from --static-endpoints instead of discovered (default: $HERD_DISCOVERY, else simple)")
+      ->check(CLI::IsMember({dds::kDiscoverySimple, dds::kDiscoveryStatic}));
+  app.add_option("--static-endpoints", options.static_endpoints,
+                 "the run's static endpoint file (herd-static-endpoints writes it; also: $HERD_STATIC_ENDPOINTS)");
 }
 
 dds::NodeOptions resolve_node_options(const CommonOptions& options, const std::string& process,
@@ -57,6 +63,12 @@ dds::NodeOptions resolve_node_options(const CommonOptions& options, const std::s
   n.process = process;
   const char* keys = std::getenv("HERD_KEYS");
   n.keys = !options.keys.empty() ? options.keys : (keys ? keys : "");
+  const char* discovery = std::getenv("HERD_DISCOVERY");
+  n.discovery = !options.discovery.empty() ? options.discovery : (discovery && *discovery ? discovery : dds::kDiscoverySimple);
+  if (n.discovery != dds::kDiscoverySimple && n.discovery != dds::kDiscoveryStatic)
+    throw std::invalid_argument("HERD_DISCOVERY: '" + n.discovery + "' is neither simple nor static");
+  const char* endpoints = std::getenv("HERD_STATIC_ENDPOINTS");
+  n.static_endpoints = !options.static_endpoints.empty() ? options.static_endpoints : (endpoints ? endpoints : "");
   return n;
 }
 

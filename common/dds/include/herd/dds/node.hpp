@@ -149,6 +149,11 @@ struct NodeOptions {
   /// Keystore directory (`herd keys`): DDS Security with the identity in <keys>/<process>/
   /// (security.hpp). Empty: no security.
   std::string keys;
+  /// kDiscoverySimple, or kDiscoveryStatic: participants found as in SIMPLE, their endpoints
+  /// declared in `static_endpoints` (static_endpoints.hpp) and matched with no endpoint discovery
+  /// traffic. Every endpoint then takes its user id from the topic table (topics.hpp).
+  std::string discovery = kDiscoverySimple;
+  std::string static_endpoints;  ///< the static endpoint file (kDiscoveryStatic only)
 };
 
 /// A participant on one domain. Owns every writer and reader it makes; they live as long as it.
@@ -211,6 +216,9 @@ class Node {
                                 fdds::DataWriterListener* l);
   fdds::DataReader* make_reader(fdds::Topic* t, const std::string& profile,
                                 fdds::DataReaderListener* l);
+
+  /// Under static discovery, the user id the static endpoint file gives this endpoint.
+  void set_user_id(fdds::Topic* t, bool writer, int16_t& user_defined_id) const;
 
   NodeOptions options_;
   std::unique_ptr<fdds::DomainParticipantListener> discovery_;

@@ -19,7 +19,8 @@ enum ExitCode : int {
   kExitRuntime = 3,      ///< a process died, DDS failed, a startup timeout
 };
 
-/// Options every DDS process takes: --domain, --log-level, --qos, --transport, --faults, --keys, --run-id.
+/// Options every DDS process takes: --domain, --log-level, --qos, --transport, --faults, --keys,
+/// --run-id, --discovery, --static-endpoints.
 struct CommonOptions {
   std::optional<int> domain;
   std::string log_level = "info";
@@ -28,6 +29,8 @@ struct CommonOptions {
   std::string faults;  ///< fault plan file (empty: $HERD_FAULTS, else none)
   std::string keys;    ///< keystore directory of `herd keys` (empty: $HERD_KEYS, else no DDS Security)
   std::string run_id;  ///< the run to serve (`herd run` passes it); empty: the first one announced
+  std::string discovery;         ///< "simple" or "static"; empty: $HERD_DISCOVERY, else simple
+  std::string static_endpoints;  ///< static endpoint file; empty: $HERD_STATIC_ENDPOINTS
 };
 
 void add_common_options(CLI::App& app, CommonOptions& options);
