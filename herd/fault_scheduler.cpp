@@ -51,7 +51,7 @@ void FaultScheduler::notify(const Action& a) {
   n.process(a.process);
   n.kind(dds::fault_kind(a.kind));
   n.t(t_.load());
-  notices_->write(n);
+  if (!notices_->write(n)) spdlog::warn("DDS refused the fault notice for {} ({})", a.process, notices_->last_failure());
 }
 
 bool FaultScheduler::planned_death(const std::string& name) const {

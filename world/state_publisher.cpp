@@ -41,7 +41,8 @@ void StatePublisher::send(const WorldModel& world, Phase phase, std::size_t wayp
   sample_.phase(dds::to_msg(phase));
   sample_.waypoint(static_cast<std::uint32_t>(waypoint));
   sample_.distortion(distortion);
-  writer_->write(sample_);
+  // Best effort for observers: a sample DDS refuses is one a viewer does without.
+  (void)writer_->write(sample_);
 }
 
 }  // namespace herd::world

@@ -60,7 +60,15 @@ void WorldApp::handle_notices() {
 int WorldApp::leave_for(const std::string& rival) {
   spdlog::error("{}", rival);
   announce();  // once more, so that the other world learns of this run too, and leaves as well
+  if (!guard_.tell_rival(*writers_.scenario, std::chrono::seconds(5)))
+    spdlog::warn("the other run's world did not acknowledge this run's announcement within 5 s");
   return finish_failed(rival);
+}
+
+void WorldApp::note_refused(const std::string& what, const std::string& why) {
+  const std::string line = "DDS refused to send a " + what + " (" + why + "); counted in summary.json's writes_refused";
+  recorder_.event(t(), line);
+  spdlog::warn("t={:.2f} {}", t(), line);
 }
 
 void WorldApp::report_foreign(bool all) {

@@ -81,17 +81,17 @@ void WorldApp::open_endpoints() {
   for (int id = 0; id < agents_; ++id) {
     writers_.observation.push_back(
         &node_.writer<msg::ObservationPubSubType>(dds::observation_topic(id), node_.per_tick(dds::kObservationWriter)));
-    auto& reader = node_.reader<msg::CommandPubSubType>(
+    // An agent's command writer leaves when its participant does (closed, or its lease ran
+    // out): stop waiting for it at once rather than at every deadline until it is marked lost.
+    node_.reader<msg::CommandPubSubType>(
         dds::command_topic(id), node_.per_tick(dds::kCommandReader),
         [this, id](msg::Command& c, const dds::fdds::SampleInfo& info) {
           if (c.run_id() == run_id_ && gate_.admit(id, c, info.sample_identity.writer_guid())) inbox_.deliver(c);
+        },
+        [this, id](int current, int change) {
+          if (change < 0 && current == 0) inbox_.abandon(id);
+          notices_.liveliness(id, current > 0);
         });
-    // An agent's command writer leaves when its participant does (closed, or its lease ran
-    // out): stop waiting for it at once rather than at every deadline until it is marked lost.
-    reader.on_matched = [this, id](int current, int change) {
-      if (change < 0 && current == 0) inbox_.abandon(id);
-      notices_.liveliness(id, current > 0);
-    };
   }
   node_.reader<msg::HelloPubSubType>(dds::kHelloTopic, dds::kNoticeReader,
                                      [this](msg::Hello& h, const dds::fdds::SampleInfo& info) {
@@ -116,7 +116,7 @@ void WorldApp::announce() {
   a.yaml(scenario_text_);
   a.world_sent_ns(now_ns());
   a.protocol_version(msg::HERD_PROTOCOL_VERSION);
-  writers_.scenario->write(a);
+  sent(writers_.scenario->write(a), *writers_.scenario, "scenario announcement");
   wall_.last_announce_ns = now_ns();
 }
 
@@ -153,7 +153,7 @@ void WorldApp::announce_state(msg::RunState state, const RunEnding& ending) {
   c.tick(tick());
   c.reason(ending.reason);
   c.exit_code(ending.exit_code);
-  writers_.control->write(c);
+  sent(writers_.control->write(c), *writers_.control, "run state");
 }
 
 int WorldApp::run() {

@@ -21,6 +21,7 @@
 
 #include "herdPubSubTypes.h"
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -88,6 +89,15 @@ class WorldApp {
   nlohmann::json checkpoint_summary() const;
   RunTimes times() const;
 
+  /// Counts a write DDS refused (it was never sent, so it is no network loss) and says so once
+  /// per kind of sample; returns `ok`.
+  template <class T>
+  bool sent(bool ok, const dds::Writer<T>& writer, const std::string& what) {
+    if (!ok && refused_writes_[what]++ == 0) note_refused(what, writer.last_failure());
+    return ok;
+  }
+  void note_refused(const std::string& what, const std::string& why);
+
   const WorldModel& world() const { return engine_.world(); }
   double t() const { return engine_.world().t(); }
   std::uint64_t tick() const { return engine_.world().tick(); }
@@ -115,6 +125,7 @@ class WorldApp {
   AdaptiveDeadline deadline_;
   StatePublisher state_;  // herd/state for observers
   std::vector<FaultWindow> windows_;
+  std::map<std::string, std::uint64_t> refused_writes_;  // by kind of sample
   msg::Observation observation_;
 
   // Checkpoints (herd/checkpoint.hpp): every so many ticks, and what earlier worlds of this run

@@ -80,6 +80,7 @@ nlohmann::json WorldApp::summary(const RunEnding& ending) const {
     windows.push_back({{"kind", w.kind}, {"process", w.process}, {"from", w.from}, {"to", w.to < 0 ? t() : w.to}});
   s["fault_windows"] = windows;
   s["agents"] = agents_summary();
+  s["writes_refused"] = refused_writes_;
   return s;
 }
 

@@ -25,7 +25,8 @@ void WorldApp::publish_observations() {
     }
     observation_.seq(ledger_.next_observation(id));
     observation_.world_sent_ns(now_ns());
-    writers_.observation[id]->write(observation_);
+    if (sent(writers_.observation[id]->write(observation_), *writers_.observation[id], "observation"))
+      ledger_.observation_sent(id);
   }
 }
 
@@ -34,7 +35,7 @@ void WorldApp::publish_clock() {
   c.run_id(run_id_);
   c.tick(tick());
   c.t(t());
-  writers_.clock->write(c);
+  sent(writers_.clock->write(c), *writers_.clock, "clock");
 }
 
 // A command in: its round trip into the books and latency.csv; if it is in time ("ok"), the

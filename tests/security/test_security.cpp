@@ -79,9 +79,10 @@ TEST(Security, AParticipantWithoutCredentialsGetsNothingAndChangesNothing) {
       for (int id = 0; id <= 4; ++id) {
         c.agent(id);
         h.agent(id);
-        hello.write(h);
+        // A refused write is only a sample fewer in the spray: the test counts what the world ignored.
+        (void)hello.write(h);
         c.tick(k % 6000);
-        forged[id]->write(c);
+        (void)forged[id]->write(c);
         matched = std::max(matched, forged[id]->matched().current());
       }
       std::this_thread::sleep_for(10ms);

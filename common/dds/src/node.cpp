@@ -30,12 +30,36 @@ std::string profiles_file() {
   return (exe.parent_path().parent_path() / "share" / "herd" / "herd_profiles.xml").string();
 }
 
-void MatchCounter::update(int current) {
+std::string return_code_name(int code) {
+  using R = ReturnCode_t;
+  switch (code) {
+    case R::RETCODE_OK: return "ok";
+    case R::RETCODE_TIMEOUT: return "timeout (the history stayed full past the blocking time)";
+    case R::RETCODE_OUT_OF_RESOURCES: return "out of resources";
+    case R::RETCODE_NOT_ENABLED: return "writer not enabled";
+    case R::RETCODE_PRECONDITION_NOT_MET: return "precondition not met";
+    case R::RETCODE_BAD_PARAMETER: return "bad parameter";
+    case R::RETCODE_ALREADY_DELETED: return "writer already deleted";
+    case R::RETCODE_NOT_ALLOWED_BY_SECURITY: return "not allowed by DDS Security";
+    default: return "DDS error " + std::to_string(code);
+  }
+}
+
+void MatchCounter::update(int current, const fdds::InstanceHandle_t& peer, int change) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     current_ = current;
+    const ParticipantPrefix prefix = eprosima::fastrtps::rtps::iHandle2GUID(peer).guidPrefix;
+    if (change > 0) peers_.insert(prefix);
+    if (change < 0)
+      if (auto it = peers_.find(prefix); it != peers_.end()) peers_.erase(it);
   }
   cv_.notify_all();
+}
+
+bool MatchCounter::matched_with(const ParticipantPrefix& prefix) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return peers_.count(prefix) > 0;
 }
 
 bool MatchCounter::wait_for(int n, std::chrono::milliseconds timeout) const {
@@ -99,6 +123,22 @@ void install_fault_transport(fdds::DomainParticipantQos& qos, const NodeOptions&
   qos.transport().use_builtin_transports = false;
 }
 
+/// SIMPLE participant discovery, endpoints from the file: no endpoint announcements at all.
+void use_static_endpoints(fdds::DomainParticipantQos& qos, const NodeOptions& options) {
+  if (options.static_endpoints.empty())
+    throw DdsError("static discovery needs the static endpoint file (--static-endpoints)");
+  if (!fs::exists(options.static_endpoints))
+    throw DdsError("the static endpoint file " + options.static_endpoints + " does not exist");
+  if (!options.keys.empty()) throw DdsError("static discovery does not work with DDS Security");
+  auto& d = qos.wire_protocol().builtin.discovery_config;
+  d.use_SIMPLE_EndpointDiscoveryProtocol = false;
+  d.use_STATIC_EndpointDiscoveryProtocol = true;
+  d.static_edp_xml_config(("file://" + fs::absolute(options.static_endpoints).string()).c_str());
+  // "EDS_WA_16" instead of "eProsimaEDPStatic_Writer_ALIVE_ID_16": the world announces some
+  // 400 endpoints of a 100-sheep run in its participant announcement.
+  qos.properties().properties().emplace_back("dds.discovery.static_edp.exchange_format", "v1_Reduced");
+}
+
 }  // namespace
 
 std::string Node::process_of(const std::string& participant_name) {
@@ -117,6 +157,9 @@ Node::Node(int domain, const std::string& name, const NodeOptions& options) : op
   if (factory->get_participant_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
     throw DdsError("profile '" + profile + "' is missing from " + profiles_file());
   qos.name(name);
+  if (options_.discovery == kDiscoveryStatic) use_static_endpoints(qos, options_);
+  else if (options_.discovery != kDiscoverySimple)
+    throw DdsError("discovery '" + options_.discovery + "' is neither " + kDiscoverySimple + " nor " + kDiscoveryStatic);
   if (!options_.keys.empty()) add_security(qos, identity_files(options_.keys, options_.process));
   if (options_.faults) {
     auto peers = std::make_shared<PeerRegistry>();
@@ -125,15 +168,24 @@ Node::Node(int domain, const std::string& name, const NodeOptions& options) : op
   }
   participant_ = factory->create_participant(domain, qos, discovery_.get(), fdds::StatusMask::none());
   if (!participant_) throw DdsError("cannot create a DDS participant on domain " + std::to_string(domain));
+  // A constructor that throws runs no destructor: whatever fails from here on must not leave a
+  // participant announcing itself on the domain for the rest of the process.
+  try {
+    open_entities();
+  } catch (...) {
+    close();
+    throw;
+  }
+}
+
+void Node::open_entities() {
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (!publisher_ || !subscriber_) throw DdsError("cannot create a DDS publisher/subscriber");
   fdds::DataWriterQos probe;
-  if (publisher_->get_datawriter_qos_from_profile(per_tick(kObservationWriter), probe) != ReturnCode_t::RETCODE_OK) {
-    close();
+  if (publisher_->get_datawriter_qos_from_profile(per_tick(kObservationWriter), probe) != ReturnCode_t::RETCODE_OK)
     throw DdsError("QoS set '" + options_.qos + "' is not in " + profiles_file() + " (no profile '" +
                    per_tick(kObservationWriter) + "')");
-  }
 }
 
 Node::~Node() { close(); }
@@ -161,6 +213,9 @@ void disable_statistics_writers(fdds::DomainParticipant* participant) {
 
 void Node::close() {
   if (!participant_) return;
+  publisher_ = nullptr;
+  subscriber_ = nullptr;
+  topics_.clear();
   disable_statistics_writers(participant_);
   participant_->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
@@ -176,16 +231,42 @@ fdds::Topic* Node::topic(const std::string& name, fdds::TypeSupport type) {
   return t;
 }
 
+void Node::set_user_id(fdds::Topic* t, bool writer, int16_t& user_defined_id) const {
+  const int id = endpoint_user_id(t->get_name(), writer);
+  if (id == 0)
+    throw DdsError("topic " + t->get_name() + " is not in the topic table (topics.hpp): static discovery " +
+                   "cannot declare its " + (writer ? "writers" : "readers"));
+  user_defined_id = static_cast<int16_t>(id);
+}
+
 fdds::DataWriter* Node::make_writer(fdds::Topic* t, const std::string& profile,
                                     fdds::DataWriterListener* l) {
-  fdds::DataWriter* w = publisher_->create_datawriter_with_profile(t, profile, l);
+  fdds::DataWriter* w = nullptr;
+  if (options_.discovery == kDiscoveryStatic) {
+    fdds::DataWriterQos qos;
+    if (publisher_->get_datawriter_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
+      throw DdsError("no writer profile '" + profile + "' in " + profiles_file());
+    set_user_id(t, true, qos.endpoint().user_defined_id);
+    w = publisher_->create_datawriter(t, qos, l);
+  } else {
+    w = publisher_->create_datawriter_with_profile(t, profile, l);
+  }
   if (!w) throw DdsError("cannot create a writer on " + t->get_name() + " with profile '" + profile + "'");
   return w;
 }
 
 fdds::DataReader* Node::make_reader(fdds::Topic* t, const std::string& profile,
                                     fdds::DataReaderListener* l) {
-  fdds::DataReader* r = subscriber_->create_datareader_with_profile(t, profile, l);
+  fdds::DataReader* r = nullptr;
+  if (options_.discovery == kDiscoveryStatic) {
+    fdds::DataReaderQos qos;
+    if (subscriber_->get_datareader_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
+      throw DdsError("no reader profile '" + profile + "' in " + profiles_file());
+    set_user_id(t, false, qos.endpoint().user_defined_id);
+    r = subscriber_->create_datareader(t, qos, l);
+  } else {
+    r = subscriber_->create_datareader_with_profile(t, profile, l);
+  }
   if (!r) throw DdsError("cannot create a reader on " + t->get_name() + " with profile '" + profile + "'");
   return r;
 }

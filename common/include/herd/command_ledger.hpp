@@ -38,8 +38,10 @@ class CommandLedger {
   int agents() const { return static_cast<int>(state_.agents.size()); }
   /// Who is up: the agents a lockstep tick waits for.
   std::vector<bool> up() const;
-  /// The sequence number of the next observation to agent `id`.
-  std::uint64_t next_observation(int id) { return ++state_.agents.at(id).observations_sent; }
+  /// The sequence number of the next observation to agent `id`; it counts as sent once DDS took
+  /// it (observation_sent), so that a refused write leaves no gap the agent would count as loss.
+  std::uint64_t next_observation(int id) const { return state_.agents.at(id).observations_sent + 1; }
+  void observation_sent(int id) { ++state_.agents.at(id).observations_sent; }
   /// A command of `id` arrived in time.
   void answered(int id) { state_.agents.at(id).consecutive_misses = 0; }
   void rejected(int id) { ++state_.agents.at(id).rejected; }
