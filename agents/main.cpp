@@ -6,7 +6,7 @@
 #include "herd/dds/node.hpp"
 #include "herd/dds/process.hpp"
 #include "herd/dds/topics.hpp"
-#include "herd/sheep_controller.hpp"
+#include "herd/strategy_registry.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -32,8 +32,10 @@ int main(int argc, char** argv) {
                                       common.run_id, std::chrono::milliseconds(long(wait_s * 1000)));
     herd::dds::AgentSession& session = *joined;
     const Scenario& scenario = session.scenario();
-    const SheepController law(scenario.formation, id, scenario.def.control, scenario.def.max_speed_of(id));
-    spdlog::info("sheep {} is a {}", id, to_string(law.role()));
+    const auto owned = make_sheep_law(scenario.def.sheep_law, scenario.formation, id, scenario.def.control,
+                                      scenario.def.max_speed_of(id));
+    const SheepLaw& law = *owned;
+    spdlog::info("sheep {} is a {} (law {})", id, to_string(law.role()), scenario.def.sheep_law);
     session.start([&law](const msg::Observation& obs, msg::Command& cmd) {
       cmd.velocity(herd::dds::to_msg(law.command(herd::dds::sheep_observation(obs))));
     });

@@ -7,6 +7,10 @@ add_library(herd_core STATIC
   src/laws.cpp
   src/sheepdog_controller.cpp
   src/sheep_controller.cpp
+  src/strategy_registry.cpp
+  src/routed_geometry.cpp
+  src/routed_route.cpp
+  src/routed_strategy.cpp
   src/world_model.cpp
   src/metrics.cpp
   src/scenario.cpp
@@ -21,6 +25,7 @@ add_library(herd_core STATIC
   src/checkpoint.cpp
   src/formation_builder.cpp
   src/generator.cpp
+  src/generator_cluttered.cpp
   src/file_io.cpp
 )
 target_include_directories(herd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

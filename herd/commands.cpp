@@ -16,6 +16,8 @@
 #include "herd/plan_json.hpp"
 #include "herd/run_files.hpp"
 #include "herd/scenario.hpp"
+#include "herd/file_io.hpp"
+#include "herd/strategy_registry.hpp"
 
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -244,12 +246,43 @@ int prepare_resume(RunOptions& o, std::optional<Checkpoint>& resume) {
   return 0;
 }
 
+// herd run --strategy NAME: the scenario with the override goes into RUN_DIR/scenario.yaml, and
+// that file is what the world reads and announces, so every process and the summary agree.
+int apply_strategy(RunOptions& o, const fs::path& dir, std::optional<Scenario>& scenario) {
+  if (o.strategy.empty()) return 0;
+  const std::vector<std::string> known = sheepdog_strategy_names();
+  if (std::find(known.begin(), known.end(), o.strategy) == known.end()) {
+    std::fprintf(stderr, "error: --strategy: unknown sheepdog strategy '%s' (known: %s)\n", o.strategy.c_str(),
+                 join_names(known).c_str());
+    return kExitBadInput;
+  }
+  if (!o.resume.empty()) {
+    std::fprintf(stderr, "error: --strategy with --resume: a resumed run keeps the strategy of its scenario.yaml\n");
+    return kExitBadInput;
+  }
+  try {
+    const fs::path copy = dir / kScenarioCopy;
+    write_file_atomic(copy.string(), with_dog_strategy(read_text_file(o.scenario), o.scenario, o.strategy));
+    o.scenario = copy.string();
+  } catch (const ScenarioError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitRuntime;
+  }
+  scenario = load_or_report(o.scenario);
+  return scenario ? 0 : kExitBadInput;
+}
+
 }  // namespace
 
 int plan(const std::string& path) {
   const auto s = load_or_report(path);
   if (!s) return kExitBadInput;
-  std::cout << plan_json(*s).dump(2) << "\n";
+  nlohmann::json j = plan_json(*s);
+  j["strategy"] = s->def.dog_strategy;
+  std::cout << j.dump(2) << "\n";
   return 0;
 }
 
@@ -265,6 +298,7 @@ int check(const std::string& path) {
     for (const Edge& e : f.out_edges(f.ids[k])) std::printf(" %d (d = %.3f m)", e.to, e.d);
     std::printf("\n");
   }
+  std::printf("strategy    %s (known: %s)\n", s->def.dog_strategy.c_str(), join_names(sheepdog_strategy_names()).c_str());
   std::printf("R_F         %.4f m\n", f.R_F);
   std::printf("eps         %.2f m\n", s->eps);
   std::printf("path        %zu cells, %.2f m, %zu waypoints\n", s->plan.path.size(), s->plan.path_length_m,
@@ -281,7 +315,7 @@ int run(const RunOptions& options) {
   if (!o.resume.empty()) {
     if (const int bad = prepare_resume(o, resume)) return bad;
   }
-  const auto scenario = load_or_report(o.scenario);
+  auto scenario = load_or_report(o.scenario);
   if (!scenario) return kExitBadInput;
   if (resume && resume->agents.size() != scenario->formation.ids.size() + 1) {
     std::fprintf(stderr, "error: %s: positions: %zu bodies where %s has %zu\n", checkpoint_path(o.out_dir).c_str(),
@@ -315,6 +349,7 @@ int run(const RunOptions& options) {
     std::fprintf(stderr, "error: cannot create %s: %s\n", dir.c_str(), ec.message().c_str());
     return kExitRuntime;
   }
+  if (const int bad = apply_strategy(o, dir, scenario)) return bad;
 
   if (o.in_process) {
     // No process boundary to inject a fault at, and no wall clock to tick on.

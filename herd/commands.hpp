@@ -27,6 +27,7 @@ struct RunOptions {
   bool view = false;              ///< serve the live view beside the run (herd view)
   int view_port = 8765;           ///< its port on 127.0.0.1 (0: any free port)
   std::string resume;             ///< a run directory to go on with from its last checkpoint
+  std::string strategy;           ///< sheepdog strategy (empty: the scenario's sheepdog.strategy)
 };
 
 /// From this many sheep on, herd run starts a discovery server (`--discovery auto`) and uses the

@@ -21,6 +21,8 @@ int generate(const GenerateArgs& args) {
     o.layout = parse_layout(args.layout);
     o.obstacles = args.obstacles;
     o.seed = parse_seed(args.seed);
+    o.map = parse_map(args.map);
+    o.start = parse_start(args.start);
     text = generate_scenario(o);
   } catch (const GenerateError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

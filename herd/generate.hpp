@@ -11,6 +11,8 @@ struct GenerateArgs {
   std::string layout = "grid";         ///< grid | ring | random
   int obstacles = 0;
   std::string seed = "1";              ///< parsed by herd::parse_seed, which names --seed when it refuses
+  std::string map = "baffles";         ///< baffles | cluttered
+  std::string start = "open";          ///< open | wall | corner | anywhere (cluttered maps)
   std::string out;                     ///< empty: standard output
 };
 

@@ -56,6 +56,7 @@ int main(int argc, char** argv) {
                           "servers ROS_DISCOVERY_SERVER names")
       ->check(CLI::IsMember({"auto", "simple", "server"}))
       ->capture_default_str();
+  run_cmd->add_option("--strategy", run.strategy, "sheepdog strategy (paper, routed; default: the scenario's sheepdog.strategy)");
   run_cmd->add_flag("--in-process", run.in_process,
                     "run the whole method inside herd itself, without DDS or other processes (the floor "
                     "that shows what distribution costs; lockstep, same outputs)");
@@ -120,6 +121,10 @@ int main(int argc, char** argv) {
   gen_cmd->add_option("--obstacles", gen.obstacles, "number of baffles K between start and goal, 0..20")
       ->capture_default_str();
   gen_cmd->add_option("--seed", gen.seed, "seed of the random layout and the obstacles, 0..2^64-1")
+      ->capture_default_str();
+  gen_cmd->add_option("--map", gen.map, "baffles (across the arena) or cluttered (random rectangles of several shapes)")
+      ->capture_default_str();
+  gen_cmd->add_option("--start", gen.start, "cluttered maps: where the formation starts: open, wall, corner or anywhere")
       ->capture_default_str();
   gen_cmd->add_option("--out", gen.out, "scenario file to write (default: standard output)");
 

@@ -7,6 +7,8 @@
 #       without (bench/viewer_overhead.sh), and the cost of the world's checkpoints
 #       (bench/checkpoint_cost.sh), each against its target.
 # `bench.sh --scale` runs the scale benchmark instead (bench/scale.sh: 4 to 100 sheep).
+# `bench.sh --strategies` runs the strategy benchmark instead (bench/strategies.sh: every sheepdog
+# strategy on the shipped scenarios and on generated hard maps, in-process).
 # Exit status: 0 when every target is met, 1 otherwise (or when a step failed).
 #
 # Environment: BUILD_DIR (default build), BENCH_TARGETS (the five binaries; "all": everything),
@@ -14,6 +16,7 @@
 # PINGPONG_SAMPLES (5000), PINGPONG_WARMUP (200), SCENARIO (scenarios/open_field.yaml).
 set -euo pipefail
 if [ "${1:-}" = --scale ]; then shift; exec "$(dirname "${BASH_SOURCE[0]}")/../bench/scale.sh" "$@"; fi
+if [ "${1:-}" = --strategies ]; then shift; exec "$(dirname "${BASH_SOURCE[0]}")/../bench/strategies.sh" "$@"; fi
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"

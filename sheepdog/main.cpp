@@ -7,7 +7,7 @@
 #include "herd/dds/process.hpp"
 #include "herd/dds/topics.hpp"
 #include "herd/local_run.hpp"
-#include "herd/sheepdog_controller.hpp"
+#include "herd/strategy_registry.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -29,9 +29,10 @@ int main(int argc, char** argv) {
                                       common.run_id, std::chrono::milliseconds(long(wait_s * 1000)));
     herd::dds::AgentSession& session = *joined;
     const Scenario& scenario = session.scenario();
-    SheepdogController dog(sheepdog_config(scenario), scenario.map);
-    spdlog::info("plan: {} waypoints, path {:.2f} m, R_F {:.3f} m, eps {:.2f} m",
-                 scenario.plan.waypoints.size(), scenario.plan.path_length_m, scenario.formation.R_F,
+    const auto strategy = make_sheepdog_strategy(scenario.def.dog_strategy, sheepdog_config(scenario), scenario.map);
+    SheepdogStrategy& dog = *strategy;
+    spdlog::info("strategy {}, plan: {} waypoints, path {:.2f} m, R_F {:.3f} m, eps {:.2f} m",
+                 scenario.def.dog_strategy, scenario.plan.waypoints.size(), scenario.plan.path_length_m, scenario.formation.R_F,
                  scenario.eps);
 
     auto& status_writer =
@@ -62,6 +63,12 @@ int main(int argc, char** argv) {
         publish_status(obs.tick(), "resumed");
       }
       last_tick = obs.tick();
+      std::vector<Vec2> sheep(scenario.formation.ids.size(), Vec2::Zero());
+      for (const auto& n : obs.neighbours()) {
+        const int k = scenario.formation.index_of(n.id());
+        if (k >= 0) sheep[static_cast<std::size_t>(k)] = herd::dds::from_msg(n.position());
+      }
+      dog.observe_sheep(sheep);
       const SheepdogStep step = dog.step(herd::dds::from_msg(obs.self()), herd::dds::from_msg(obs.c_F()), obs.t());
       cmd.velocity(herd::dds::to_msg(step.v));
       cmd.phase(static_cast<std::uint8_t>(step.phase));

@@ -7,6 +7,7 @@ add_executable(herd_unit_tests
   unit/test_planner.cpp
   unit/test_laws.cpp
   unit/test_sheepdog_controller.cpp
+  unit/test_routed.cpp
   unit/test_world_model.cpp
   unit/test_scenario.cpp
   unit/test_fault_plan.cpp

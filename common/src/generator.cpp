@@ -1,6 +1,9 @@
 // `herd generate`: lays a built formation out in an arena sized from its R_F, adds seeded baffles, writes the YAML.
 #include "herd/generator.hpp"
 
+#include "generator_layout.hpp"
+#include "herd/scenario.hpp"
+
 #include "herd/grid_map.hpp"
 #include "herd/planner.hpp"
 #include "herd/yaml_field.hpp"
@@ -19,7 +22,9 @@ namespace {
 
 // Whole decimetres (the map's 0.1 m cells) and whole millimetres (sheep positions): integers, so
 // that the numbers written are exactly the numbers every later computation here used.
-using Dm = long long;
+using gen_detail::Dm;
+using gen_detail::DmRect;
+using gen_detail::Layout2D;
 using Mm = long long;
 
 constexpr std::array<const char*, 2> kStructureNames{"coleader", "leader-follower"};
@@ -51,23 +56,11 @@ Dm draw_between(std::mt19937_64& rng, Dm lo, Dm hi) {
   return lo + static_cast<Dm>(uniform_below(rng, static_cast<std::uint64_t>(hi - lo + 1)));
 }
 
-struct DmRect {
-  Dm x, y, l, w;
-};
-
-/// Where everything goes, in decimetres from the arena's lower-left corner at (0, 0).
-struct Layout2D {
-  Dm eps = 0;
-  Dm lx = 0, ly = 0;           // arena size
-  Dm start_x = 0, start_y = 0;  // where c_F(0) is placed
-  Dm goal_x = 0, goal_y = 0;
-  Dm dog_x = 0, dog_y = 0;
-  std::vector<DmRect> obstacles;
-};
-
 void check_options(const GenerateOptions& o) {
   if (o.sheep < 3 || o.sheep > kMaxGeneratedSheep)
     throw GenerateError("--sheep", "must be 3.." + std::to_string(kMaxGeneratedSheep) + ", got " + std::to_string(o.sheep));
+  if (o.map == MapKind::Baffles && o.start != StartPlace::Open)
+    throw GenerateError("--start", std::string("'") + to_string(o.start) + "' needs --map cluttered");
   if (o.obstacles < 0 || o.obstacles > kMaxGeneratedObstacles)
     throw GenerateError("--obstacles",
                         "must be 0.." + std::to_string(kMaxGeneratedObstacles) + ", got " + std::to_string(o.obstacles));
@@ -126,7 +119,9 @@ std::string scenario_name(const GenerateOptions& o) {
                      std::to_string(o.sheep);
   std::replace(name.begin(), name.end(), '-', '_');
   if (o.obstacles > 0) name += "_k" + std::to_string(o.obstacles);
-  if (o.obstacles > 0 || o.layout == Layout::Random) name += "_s" + std::to_string(o.seed);
+  if (o.map == MapKind::Cluttered) name += std::string("_cluttered_") + to_string(o.start);
+  if (o.obstacles > 0 || o.layout == Layout::Random || o.map == MapKind::Cluttered)
+    name += "_s" + std::to_string(o.seed);
   return name;
 }
 
@@ -201,6 +196,38 @@ std::string emit(const Emitted& e) {
   return std::string(out.c_str()) + "\n";
 }
 
+// A cluttered map: draws until the scenario passes every check of herd check (bounded tries).
+std::string generate_cluttered(const GenerateOptions& o, const BuiltFormation& f, std::vector<Mm> rel_x,
+                               std::vector<Mm> rel_y, double R_F, std::mt19937_64& rng) {
+  // c_F(0) at the start point exactly (to the millimetre), half a cell off the grid lines.
+  Mm cx = 0, cy = 0;
+  for (std::size_t k = 0; k < rel_x.size(); ++k) cx += rel_x[k], cy += rel_y[k];
+  cx = cx / static_cast<Mm>(rel_x.size()) - 50;
+  cy = cy / static_cast<Mm>(rel_y.size()) - 50;
+  for (std::size_t k = 0; k < rel_x.size(); ++k) rel_x[k] -= cx, rel_y[k] -= cy;
+  for (int attempt = 0; attempt < 400; ++attempt) {
+    const Layout2D g = gen_detail::lay_out_cluttered(R_F, o, rng);
+    std::vector<Mm> x_mm, y_mm;
+    std::vector<Vec2> sheep;
+    for (std::size_t k = 0; k < rel_x.size(); ++k) {
+      x_mm.push_back(rel_x[k] + 100 * g.start_x);
+      y_mm.push_back(rel_y[k] + 100 * g.start_y);
+      sheep.emplace_back(static_cast<double>(x_mm.back()) / 1000.0, static_cast<double>(y_mm.back()) / 1000.0);
+    }
+    try {
+      const double path_m = path_length_m(g, sheep);
+      const Dm max_time_s = 10 * static_cast<Dm>(std::ceil((60.0 + 6.0 * path_m) / 10.0));
+      const std::string text = emit(Emitted{o, g, x_mm, y_mm, f.edges, R_F, path_m, max_time_s});
+      build_scenario(parse_scenario(text, "generated"));
+      return text;
+    } catch (const std::exception&) {
+      // Start or goal not white, no path, a sheep or the sheepdog in an obstacle: draw again.
+    }
+  }
+  throw GenerateError("--start", "no valid cluttered map in 400 draws for a formation of R_F = " + fixed(R_F, 2) +
+                                     " m: ask for fewer obstacles");
+}
+
 }  // namespace
 
 Structure parse_structure(const std::string& name) {
@@ -228,7 +255,8 @@ std::uint64_t parse_seed(const std::string& text) {
 std::string generate_command(const GenerateOptions& o) {
   return "herd generate --sheep " + std::to_string(o.sheep) + " --structure " + structure_name(o.structure) +
          " --layout " + to_string(o.layout) + " --obstacles " + std::to_string(o.obstacles) + " --seed " +
-         std::to_string(o.seed);
+         std::to_string(o.seed) +
+         (o.map == MapKind::Cluttered ? std::string(" --map cluttered --start ") + to_string(o.start) : std::string());
 }
 
 std::string generate_scenario(const GenerateOptions& o) {
@@ -246,6 +274,7 @@ std::string generate_scenario(const GenerateOptions& o) {
     rel.emplace_back(static_cast<double>(rel_x.back()) / 1000.0, static_cast<double>(rel_y.back()) / 1000.0);
   }
   const double R_F = min_enclosing_circle(rel).radius;
+  if (o.map == MapKind::Cluttered) return generate_cluttered(o, f, rel_x, rel_y, R_F, obstacle_rng);
   const Layout2D g = lay_out(R_F, o.obstacles, obstacle_rng);
   if (metres(g.lx) * metres(g.ly) > kMaxGeneratedArenaM2)
     throw GenerateError(o.obstacles > 0 ? "--obstacles" : "--sheep",

@@ -1,6 +1,8 @@
 // The whole method in one process, without DDS: the reference the distributed run must match.
 #include "herd/local_run.hpp"
 
+#include "herd/strategy_registry.hpp"
+
 #include <cmath>
 #include <optional>
 
@@ -14,7 +16,16 @@ SheepdogConfig sheepdog_config(const Scenario& scenario) {
   c.R_F = scenario.formation.R_F;
   c.speed = scenario.def.dog_speed;
   c.params = scenario.def.control;
+  const Formation& f = scenario.formation;
+  for (const Edge& e : f.edges)
+    c.edges.push_back({static_cast<std::size_t>(f.index_of(e.from)), static_cast<std::size_t>(f.index_of(e.to)), e.d});
   return c;
+}
+
+std::vector<Vec2> sheep_positions(const WorldModel& world) {
+  std::vector<Vec2> out;
+  for (int id : world.scenario().formation.ids) out.push_back(world.position(id));
+  return out;
 }
 
 LocalRunResult run_local(const Scenario& scenario, RunMetrics* metrics,
@@ -22,7 +33,7 @@ LocalRunResult run_local(const Scenario& scenario, RunMetrics* metrics,
   WorldModel world(scenario);
   std::optional<RunMetrics> own;
   if (!metrics) metrics = &own.emplace(world);
-  SheepdogController dog(sheepdog_config(scenario), scenario.map);
+  const auto dog = make_sheepdog_strategy(scenario.def.dog_strategy, sheepdog_config(scenario), scenario.map);
   std::vector<SheepController> sheep;
   for (int id : scenario.formation.ids)
     sheep.emplace_back(scenario.formation, id, scenario.def.control,
@@ -32,7 +43,8 @@ LocalRunResult run_local(const Scenario& scenario, RunMetrics* metrics,
       std::llround(scenario.def.simulation.max_time / scenario.def.simulation.dt));
   LocalRunResult result;
   while (world.tick() < max_ticks) {
-    const SheepdogStep ds = dog.step(world.position(kSheepdogId), world.c_F(), world.t());
+    dog->observe_sheep(sheep_positions(world));
+    const SheepdogStep ds = dog->step(world.position(kSheepdogId), world.c_F(), world.t());
     if (on_tick_start) on_tick_start(world, ds);
     if (ds.phase == Phase::Done || ds.phase == Phase::Stalled) {
       result.reached_goal = ds.phase == Phase::Done;

@@ -117,6 +117,8 @@ void RunRecorder::close() {
 nlohmann::json outcome_figures(const Scenario& scenario, const WorldModel& world, const RunMetrics& metrics) {
   const Vec2 cf = world.c_F();
   nlohmann::json s;
+  s["strategy"] = scenario.def.dog_strategy;
+  s["sheep_law"] = scenario.def.sheep_law;
   s["sim_time_s"] = world.t();
   s["ticks"] = world.tick();
   s["dt"] = scenario.def.simulation.dt;

@@ -1,6 +1,7 @@
 // Scenario files: strict YAML parsing that names the file and field of every mistake, then the formation/map/plan checks.
 #include "herd/scenario.hpp"
 
+#include "herd/strategy_registry.hpp"
 #include "herd/yaml_field.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -55,8 +56,17 @@ Rect read_obstacle(const Field& f, const Rect& arena) {
   return r;
 }
 
+// A name the registry knows; anything else names the field and lists the known ones.
+std::string registered(const Field& f, const std::vector<std::string>& known, const char* what) {
+  const std::string name = f.text();
+  f.check(std::find(known.begin(), known.end(), name) != known.end(),
+          std::string("unknown ") + what + " '" + name + "' (known: " + join_names(known) + ")");
+  return name;
+}
+
 void read_formation(const Field& f, ScenarioDef& def) {
-  f.check_keys({"sheep", "edges", "max_speed"});
+  f.check_keys({"sheep", "edges", "max_speed", "law"});
+  if (auto l = f.optional("law")) def.sheep_law = registered(*l, sheep_law_names(), "law");
   if (auto s = f.optional("max_speed")) def.sheep_max_speed = s->positive();
 
   const Field sheep_f = f.require("sheep");
@@ -187,9 +197,10 @@ ScenarioDef parse_scenario(const std::string& yaml_text, const std::string& sour
   read_formation(root.require("formation"), def);
 
   const Field dog = root.require("sheepdog");
-  dog.check_keys({"position", "speed"});
+  dog.check_keys({"position", "speed", "strategy"});
   def.dog_position = read_place(dog.require("position"), def.arena, def.obstacles);
   if (auto v = dog.optional("speed")) def.dog_speed = v->positive();
+  if (auto v = dog.optional("strategy")) def.dog_strategy = registered(*v, sheepdog_strategy_names(), "strategy");
 
   def.goal = read_place(root.require("goal"), def.arena, def.obstacles);
   if (auto c = root.optional("control")) read_control(*c, def.control);
@@ -270,6 +281,16 @@ Scenario build_scenario(ScenarioDef def) {
   }
 
   return Scenario{std::move(def), std::move(*formation), eps, std::move(map), std::move(*plan), c_F0};
+}
+
+std::string with_dog_strategy(const std::string& yaml_text, const std::string& source, const std::string& strategy) {
+  YAML::Node top = load_document(yaml_text, source);
+  if (!top.IsMap() || !top["sheepdog"] || !top["sheepdog"].IsMap())
+    throw ScenarioError(source, "sheepdog", "expected a map holding the sheepdog");
+  top["sheepdog"]["strategy"] = strategy;
+  YAML::Emitter out;
+  out << top;
+  return std::string(out.c_str()) + "\n";
 }
 
 Scenario load_scenario(const std::string& path) { return build_scenario(load_scenario_file(path)); }

@@ -23,6 +23,9 @@ using TickObserver =
 /// Sheepdog configuration derived from a scenario (waypoint centres, goal, R_F, gains).
 SheepdogConfig sheepdog_config(const Scenario& scenario);
 
+/// Every sheep's position in the formation's id order (what SheepdogStrategy::observe_sheep takes).
+std::vector<Vec2> sheep_positions(const WorldModel& world);
+
 /// Called at every tick before the integration, with the state the tick starts from and the
 /// sheepdog's step computed from it; also for the last tick (phase Done or Stalled), which is
 /// not integrated. What trajectory.csv records.

@@ -54,6 +54,8 @@ struct ScenarioDef {
   double sheep_max_speed = 1.0;    ///< formation.max_speed, m/s
   Vec2 dog_position{0.0, 0.0};     ///< sheepdog.position, metres
   double dog_speed = 1.0;          ///< sheepdog.speed, the gain k and its maximum speed, m/s
+  std::string dog_strategy = "paper";  ///< sheepdog.strategy, a name in the strategy registry
+  std::string sheep_law = "paper";     ///< formation.law, a name in the sheep law registry
   Vec2 goal{0.0, 0.0};             ///< c_FF, metres
   ControlParams control;
   std::optional<double> margin;    ///< map.margin (eps); default R_F rounded up to 0.1 m
@@ -102,6 +104,10 @@ struct Scenario {
 /// ("map.margin" >= R_F), start and goal cells and the path ("goal" / "formation.sheep").
 /// Throws ScenarioError.
 Scenario build_scenario(ScenarioDef def);
+
+/// The scenario's text with `sheepdog.strategy` set to `strategy` (what herd run --strategy gives the world).
+/// Throws ScenarioError for text that is not a scenario map.
+std::string with_dog_strategy(const std::string& yaml_text, const std::string& source, const std::string& strategy);
 
 /// load_scenario_file + build_scenario.
 Scenario load_scenario(const std::string& path);

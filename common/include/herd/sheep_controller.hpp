@@ -1,32 +1,23 @@
 // One sheep's law, chosen by its role: turns its observation into a velocity command.
 #pragma once
 
-#include "herd/formation.hpp"
 #include "herd/laws.hpp"
+#include "herd/sheep_law.hpp"
 
-#include <optional>
-#include <utility>
 #include <vector>
 
 namespace herd {
 
-/// What the world lets sheep i see (MODEL.md section 3).
-struct SheepObservation {
-  Vec2 self{0.0, 0.0};                         ///< p_i, metres
-  std::vector<std::pair<int, Vec2>> targets;   ///< out-neighbours (id, position)
-  std::optional<Vec2> sheepdog;                ///< p_s, only for a leader/coleader inside 2 R_F
-  std::optional<Vec2> c_F;                     ///< centroid, sent together with p_s
-};
-
-class SheepController {
+/// The paper's law, `paper` in the law registry.
+class SheepController : public SheepLaw {
  public:
   SheepController(const Formation& formation, int id, const ControlParams& params, double v_max);
 
   /// The commanded velocity, m/s. Never NaN; zero when a target is missing from obs.
-  Vec2 command(const SheepObservation& obs) const;
+  Vec2 command(const SheepObservation& obs) const override;
 
-  int id() const { return id_; }
-  Role role() const { return role_; }
+  int id() const override { return id_; }
+  Role role() const override { return role_; }
 
  private:
   struct Target {

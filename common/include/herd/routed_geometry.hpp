@@ -1,0 +1,64 @@
+// Geometry of the `routed` sheepdog: free space for the dog, pushing points, the dog's own A*.
+#pragma once
+
+#include "herd/grid_map.hpp"
+
+#include <optional>
+#include <vector>
+
+namespace herd {
+
+/// The parameters of `routed` (docs/strategies.md derives each default).
+struct RoutedParams {
+  double clearance = 0.1;        ///< the dog keeps this far from obstacles and the arena's edges, m
+  double push_factor = 1.9;      ///< preferred pushing distance ||p_s - c_F||, in R_F
+  double gap = 0.1;              ///< the dog stays at least R_F + gap from c_F, m
+  double zone_margin = 0.2;      ///< routes avoid the disc of radius 2 R_F + zone_margin around c_F, m
+  double zone_cost = 8.0;        ///< cost factor of a route's cell inside that disc
+  double max_turn_deg = 80.0;    ///< largest angle between the push direction and the path's direction
+  double cross_track_gain = 2.0; ///< 1/m: how hard the push direction pulls c_F back onto the path
+  double push_gain = 3.0;        ///< 1/m: how hard the dog holds its pushing point
+  double push_speed = 0.8;       ///< the dog's speed while pushing, in k: the formation's mean speed
+  double distortion_soft = 0.02; ///< above this distortion the push slows down ...
+  double distortion_hard = 0.04; ///< ... to a stop here, so that the followers catch up
+  double engage = 0.3;           ///< positioning -> pushing within this of the pushing point, m
+  double release = 0.6;          ///< pushing -> positioning beyond this from it, m
+  double align_deg = 25.0;       ///< pushing only while unit(c_F - p_s) is this near the push direction
+  double replan_s = 0.25;        ///< the route is replanned at least this often while positioning, s
+  double no_progress_s = 30.0;   ///< c_F gaining nothing along the path this long -> Stalled, s
+};
+
+/// Distance from p to the nearest obstacle or arena edge; <= 0 outside the arena or inside an obstacle.
+double free_distance(const GridMap& map, const Vec2& p);
+
+/// Where the dog pushes from and which way c_F then moves (unit(c_F - point)).
+struct PushChoice {
+  Vec2 point{0.0, 0.0};
+  Vec2 direction{0.0, 0.0};
+  double turn_deg = 0.0;  ///< signed angle from the wanted direction to `direction`
+};
+
+/// The pushing point nearest (in angle, then in distance) to c_F - push_factor R_F u that the dog can
+/// stand on (free_distance >= clearance) and that moves c_F into white space; nullopt when none
+/// within max_turn_deg of u.
+std::optional<PushChoice> choose_push_point(const GridMap& map, const Vec2& c_F, const Vec2& u, double R_F,
+                                            const RoutedParams& p);
+
+/// The dog's route from `from` to `to` over 0.1 m cells with its own clearance, around the disc of
+/// radius R_F + gap about c_F (solid) and the sensing disc 2 R_F + zone_margin (costly). Cell centres,
+/// `to` last; empty when there is none.
+std::vector<Vec2> dog_route(const GridMap& map, const Vec2& from, const Vec2& to, const Vec2& c_F, double R_F,
+                            const RoutedParams& p);
+
+/// True when the straight segment a-b keeps `clearance` from obstacles and edges and `keep_out` from c.
+bool segment_free(const GridMap& map, const Vec2& a, const Vec2& b, double clearance, const Vec2& c,
+                  double keep_out);
+
+/// v turned (by up to 90 degrees either way) so that a short step along it keeps the dog out of
+/// obstacles; zero when no such direction exists.
+Vec2 safe_velocity(const GridMap& map, const Vec2& p_s, const Vec2& v, double clearance);
+
+/// Rotates v by angle a (radians).
+Vec2 rotate(const Vec2& v, double a);
+
+}  // namespace herd
