@@ -15,6 +15,7 @@ add_executable(herd_integration_tests
   test_statistics.cpp
   test_state.cpp
   test_recovery.cpp
+  test_strategies.cpp
 )
 target_link_libraries(herd_integration_tests PRIVATE herd_test_harness herd_dds GTest::gtest_main)
 target_compile_definitions(herd_integration_tests PRIVATE

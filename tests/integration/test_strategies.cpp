@@ -1,0 +1,72 @@
+// Sheepdog strategies through real processes: routed where the paper's sheepdog fails, the shipped
+// scenarios under routed over DDS, and lockstep determinism of routed against its in-process run.
+#include "harness.hpp"
+
+#include "herd/local_run.hpp"
+
+#include <gtest/gtest.h>
+
+namespace herd::test {
+namespace {
+
+nlohmann::json run_with(const std::string& scenario, const std::string& strategy, int domain, const std::string& dir,
+                        int expected_exit, bool in_process = false) {
+  std::vector<std::string> argv{bin("herd"), "run", source(scenario), "--strategy", strategy, "--out", dir, "--no-plot"};
+  if (in_process) {
+    argv.push_back("--in-process");
+  } else {
+    argv.insert(argv.end(), {"--domain", std::to_string(domain)});
+  }
+  const Result r = run(argv);
+  EXPECT_EQ(r.exit_code, expected_exit) << r.output;
+  return read_json(dir + "/summary.json");
+}
+
+void expect_clean_goal(const nlohmann::json& s) {
+  EXPECT_TRUE(s["reached_goal"].get<bool>()) << s.dump(2);
+  EXPECT_EQ(s["strategy"].get<std::string>(), "routed");
+  EXPECT_LE(s["max_distortion"].get<double>(), 0.05);
+  EXPECT_EQ(s["contacts"].get<int>(), 0);
+}
+
+// The dog starts behind a wall: the paper's straight positioning line runs into it for good.
+TEST(Strategies, RoutedGoesAroundAWallOnTheDogsStraightLineWherePaperDoesNot) {
+  const std::string map = "tests/resources/strategies/blocked_line.yaml";
+  const auto paper = run_with(map, "paper", 0, fresh_dir("blocked_paper"), 1, /*in_process=*/true);
+  EXPECT_FALSE(paper["reached_goal"].get<bool>());
+  EXPECT_GT(paper["contacts"].get<int>(), 0);  // the sheepdog pressed against the wall
+  const auto routed = run_with(map, "routed", 171, fresh_dir("blocked_routed"), 0);
+  expect_clean_goal(routed);
+}
+
+TEST(Strategies, RoutedRunsTheShippedScenariosOverDds) {
+  for (const char* name : {"open_field", "leader_follower"}) {
+    const auto s = run_with(std::string("scenarios/") + name + ".yaml", "routed", 172, fresh_dir(std::string("routed_") + name), 0);
+    expect_clean_goal(s);
+  }
+}
+
+// Lockstep: two routed runs give the same bytes, and the distributed run computes what the
+// in-process reference computes with the same strategy.
+TEST(Strategies, RoutedLockstepIsDeterministicAndMatchesTheLocalReference) {
+  const std::string a = fresh_dir("routed_det_a"), b = fresh_dir("routed_det_b");
+  const auto sa = run_with("scenarios/corridor.yaml", "routed", 173, a, 0);
+  run_with("scenarios/corridor.yaml", "routed", 174, b, 0);
+  const std::string ta = read_file(a + "/trajectory.csv");
+  ASSERT_GT(ta.size(), 1000u);
+  EXPECT_TRUE(ta == read_file(b + "/trajectory.csv")) << "trajectory.csv differs between two routed lockstep runs";
+  expect_clean_goal(sa);
+
+  ScenarioDef def = load_scenario_file(source("scenarios/corridor.yaml"));
+  def.dog_strategy = "routed";
+  const Scenario scenario = build_scenario(def);
+  WorldModel probe(scenario);
+  RunMetrics metrics(probe);
+  const LocalRunResult local = run_local(scenario, &metrics);
+  EXPECT_EQ(sa["ticks"].get<std::uint64_t>(), local.ticks);
+  EXPECT_DOUBLE_EQ(sa["max_distortion"].get<double>(), metrics.max_distortion());
+  EXPECT_DOUBLE_EQ(sa["cf_travel_m"].get<double>(), metrics.cf_travel_m());
+}
+
+}  // namespace
+}  // namespace herd::test
