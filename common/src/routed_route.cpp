@@ -48,7 +48,10 @@ std::vector<Vec2> dog_route(const GridMap& map, const Vec2& from, const Vec2& to
   const double keep_out = std::min(R_F + p.gap, std::max(0.0, (from - c_F).norm() - 0.05));
   RouteGrid g{map, c_F, clearance, keep_out, 2.0 * R_F + p.zone_margin, p.zone_cost,
               std::vector<std::int8_t>(static_cast<std::size_t>(map.nx()) * map.ny(), -1)};
-  if (!g.free(*goal)) return {};
+  // choose_push_point checked the point itself; its cell's centre may lie a few centimetres nearer
+  // to an obstacle.
+  if (free_distance(map, to) < clearance || (to - c_F).norm() < keep_out) return {};
+  g.state[g.index(*goal)] = 0;
   const int n = map.nx() * map.ny();
   std::vector<double> cost(n, std::numeric_limits<double>::infinity());
   std::vector<int> parent(n, -1);
