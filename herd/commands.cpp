@@ -14,6 +14,7 @@
 #include "herd/file_io.hpp"
 #include "herd/plan_json.hpp"
 #include "herd/scenario.hpp"
+#include "herd/strategy_registry.hpp"
 
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
@@ -44,7 +45,9 @@ std::optional<Scenario> load_or_report(const std::string& path) {
 int plan(const std::string& path) {
   const auto s = load_or_report(path);
   if (!s) return kExitBadInput;
-  std::cout << plan_json(*s).dump(2) << "\n";
+  nlohmann::json j = plan_json(*s);
+  j["strategy"] = s->def.dog_strategy;
+  std::cout << j.dump(2) << "\n";
   return 0;
 }
 
@@ -60,6 +63,7 @@ int check(const std::string& path) {
     for (const Edge& e : f.out_edges(f.ids[k])) std::printf(" %d (d = %.3f m)", e.to, e.d);
     std::printf("\n");
   }
+  std::printf("strategy    %s (known: %s)\n", s->def.dog_strategy.c_str(), join_names(sheepdog_strategy_names()).c_str());
   std::printf("R_F         %.4f m\n", f.R_F);
   std::printf("eps         %.2f m\n", s->eps);
   std::printf("path        %zu cells, %.2f m, %zu waypoints\n", s->plan.path.size(), s->plan.path_length_m,

@@ -54,7 +54,7 @@ Acquired acquire(const ValidRun& v, const RunEnvironment& env) {
   // The scenario as the world reads it, for herd run --resume RUN_DIR (whose checkpoint holds the
   // hash of these bytes) and for a world that a fault plan restarts.
   a.scenario_file = (v.dir / "scenario.yaml").string();
-  if (!v.resume || !fs::exists(a.scenario_file)) write_file_atomic(a.scenario_file, read_text_file(v.o.scenario));
+  if (!v.resume || !fs::exists(a.scenario_file)) write_file_atomic(a.scenario_file, v.scenario_text);
   if (v.plan) {
     a.fault_file = (v.dir / "fault_plan.yaml").string();  // the plan in force; never the input file itself
     write_file_atomic(a.fault_file, to_yaml(*v.plan));

@@ -53,6 +53,7 @@ struct ValidRun {
   ValidRun(RunOptions options, Scenario s) : o(std::move(options)), scenario(std::move(s)) {}
   RunOptions o;  ///< with --resume resolved (RUN_DIR, its scenario copy, its fault plan)
   Scenario scenario;
+  std::string scenario_text;  ///< the bytes every world reads: the file's, or with --strategy applied
   std::optional<Checkpoint> resume;
   std::optional<FaultPlan> plan;
   bool secure = false;

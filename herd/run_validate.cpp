@@ -6,9 +6,11 @@
 #include "herd/dds/process.hpp"
 #include "herd/dds/topics.hpp"
 #include "herd/run_files.hpp"
+#include "herd/strategy_registry.hpp"
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <filesystem>
 
 namespace herd::cli {
@@ -81,12 +83,25 @@ void check_combinations(const ValidRun& v) {
 
 namespace {
 
+/// herd run --strategy NAME: the scenario's text with sheepdog.strategy set to NAME.
+std::string scenario_text(const RunOptions& o) {
+  const std::string text = read_text_file(o.scenario);
+  if (o.strategy.empty()) return text;
+  if (!o.resume.empty()) bad("--strategy with --resume: a resumed run keeps the strategy of its scenario.yaml");
+  const std::vector<std::string> known = sheepdog_strategy_names();
+  if (std::find(known.begin(), known.end(), o.strategy) == known.end())
+    bad("--strategy: unknown sheepdog strategy '" + o.strategy + "' (known: " + join_names(known) + ")");
+  return with_dog_strategy(text, o.scenario, o.strategy);
+}
+
 /// The scenario, with the options --resume resolves and the checkpoint it reads.
 ValidRun load_inputs(RunOptions o) {
   std::optional<Checkpoint> resume;
   if (!o.resume.empty()) resolve_resume(o, resume);
-  Scenario scenario = load_scenario(o.scenario);
+  std::string text = scenario_text(o);
+  Scenario scenario = build_scenario(parse_scenario(text, o.scenario));
   ValidRun v(std::move(o), std::move(scenario));
+  v.scenario_text = std::move(text);
   v.resume = std::move(resume);
   if (!v.o.in_process) v.plan = load_plan(v.o, v.scenario);
   return v;

@@ -2,6 +2,7 @@
 #include "herd/local_run.hpp"
 
 #include "herd/tick_engine.hpp"
+#include "herd/strategy_registry.hpp"
 
 #include <cmath>
 #include <optional>
@@ -17,7 +18,16 @@ SheepdogConfig sheepdog_config(const Scenario& scenario) {
   c.R_F = scenario.formation.R_F;
   c.speed = scenario.def.dog_speed;
   c.params = scenario.def.control;
+  const Formation& f = scenario.formation;
+  for (const Edge& e : f.edges)
+    c.edges.push_back({static_cast<std::size_t>(f.index_of(e.from)), static_cast<std::size_t>(f.index_of(e.to)), e.d});
   return c;
+}
+
+std::vector<Vec2> sheep_positions(const WorldModel& world) {
+  std::vector<Vec2> out;
+  for (int id : world.scenario().formation.ids) out.push_back(world.position(id));
+  return out;
 }
 
 LocalRunResult run_local(const Scenario& scenario, RunMetrics* metrics, const TickObserver& observer,
@@ -34,7 +44,7 @@ LocalRunResult run_local(const Scenario& scenario, RunMetrics* metrics, const Ti
 LocalRunResult run_local(const Scenario& scenario, const LocalRunHooks& hooks) {
   TickEngine engine(scenario, hooks.recorder);
   const WorldModel& world = engine.world();
-  SheepdogController dog(sheepdog_config(scenario), scenario.map);
+  const auto dog = make_sheepdog_strategy(scenario.def.dog_strategy, sheepdog_config(scenario), scenario.map);
   std::vector<SheepController> sheep;
   for (int id : scenario.formation.ids)
     sheep.emplace_back(scenario.formation, id, scenario.def.control, scenario.def.max_speed_of(id));
@@ -42,7 +52,8 @@ LocalRunResult run_local(const Scenario& scenario, const LocalRunHooks& hooks) {
   LocalRunResult result;
   std::optional<RunEnd> end;
   while (!(end = engine.begin_tick())) {
-    const SheepdogStep ds = dog.step(world.position(kSheepdogId), world.c_F(), world.t());
+    dog->observe_sheep(sheep_positions(world));
+    const SheepdogStep ds = dog->step(world.position(kSheepdogId), world.c_F(), world.t());
     if (hooks.on_tick_start) hooks.on_tick_start(world, ds);
     for (const SheepController& s : sheep) engine.command(s.id(), s.command(world.observe_sheep(s.id())));
     engine.command(kSheepdogId, ds.v);
