@@ -92,7 +92,7 @@ int run_pong(int domain, const Options& o) {
         echo.world_sent_ns(in.world_sent_ns());
         echo.agent_recv_ns(received);
         echo.agent_sent_ns(now_ns());
-        writer.write(echo);
+        if (!writer.write(echo)) spdlog::warn("DDS refused an echo ({})", writer.last_failure());
         std::lock_guard<std::mutex> lock(mutex);
         ++echoed;
         last_rx_ns = received;
@@ -188,7 +188,7 @@ int run_ping(int domain, const Options& o) {
     for (int attempt = 0; !ok && !herd::stop_requested(); ++attempt) {
       const std::int64_t sent = now_ns();
       ping.world_sent_ns(sent);
-      writer.write(ping);
+      if (!writer.write(ping)) spdlog::warn("DDS refused a ping ({})", writer.last_failure());
       const std::int64_t written = now_ns();
       std::unique_lock<std::mutex> lock(mutex);
       ok = cv.wait_for(lock, echo_timeout, [&] { return arrived; });
@@ -216,7 +216,8 @@ int run_ping(int domain, const Options& o) {
   // Tell pong to leave; a few times, and wait for the acknowledgement (reliable writer).
   herd::msg::Command bye;
   bye.tick(kDoneTick);
-  for (int i = 0; i < 3; ++i) writer.write(bye);
+  for (int i = 0; i < 3; ++i)
+    if (!writer.write(bye)) spdlog::warn("DDS refused the goodbye ({})", writer.last_failure());
   writer.raw()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
 
   nlohmann::json out = stats_us(rtt_us);

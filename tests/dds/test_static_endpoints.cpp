@@ -69,7 +69,7 @@ std::map<std::string, std::string> idl_types(int sheep) {
       {kSheepdogStatusTopic, msg::SheepdogStatusPubSubType().getName()},
       {kClockTopic, msg::ClockPubSubType().getName()},
       {kFaultNoticeTopic, msg::FaultNoticePubSubType().getName()},
-      {kHelloTopic, msg::CommandPubSubType().getName()},
+      {kHelloTopic, msg::HelloPubSubType().getName()},
       {kStateTopic, msg::WorldStatePubSubType().getName()}};
   for (int id = 0; id <= sheep; ++id) {
     t[observation_topic(id)] = msg::ObservationPubSubType().getName();

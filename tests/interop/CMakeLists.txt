@@ -33,7 +33,7 @@ endif()
 add_executable(herd_interop_tests test_cyclone.cpp)
 target_link_libraries(herd_interop_tests PRIVATE herd_test_harness GTest::gtest_main)
 # topics.hpp spells the topic names; it is header-only and includes no DDS header.
-target_include_directories(herd_interop_tests PRIVATE ${PROJECT_SOURCE_DIR}/common/dds/include)
+target_include_directories(herd_interop_tests PRIVATE ${PROJECT_SOURCE_DIR}/common/dds/include ${PROJECT_SOURCE_DIR}/common/include)
 target_compile_definitions(herd_interop_tests PRIVATE
   HERD_CYCLONE_TAP="${HERD_CYCLONE_TAP}"
   HERD_CYCLONE_MISSING="${HERD_CYCLONE_MISSING}")
