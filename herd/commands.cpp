@@ -188,12 +188,13 @@ Outcome start_and_monitor(const ValidRun& v, const Acquired& a, const Discovery&
 }
 
 int run_processes(const ValidRun& v, const RunEnvironment& env) {
+  // First: a port in use is bad input, said in one line before anything else happens.
+  if (v.o.view)
+    if (const int bad = check_run_viewer_port(v.o.view_port)) return bad;
   const Acquired a = acquire(v, env);
   const Choice qos = choose_qos(v.o.qos, env.qos, v.sheep(), loses_messages(v.plan));
   spdlog::info("qos: {} ({})", qos.value, qos.why);
   spdlog::info("transport: {} ({})", v.transport.value, v.transport.why);
-  if (v.o.view)
-    if (const int bad = check_run_viewer_port(v.o.view_port)) return bad;
   const Discovery d = start_discovery(v, env, a.lease.domain());
   const ChildSetup setup{shared_args(v, a, qos.value), child_environment(env.variables, d.changes), exe_dir()};
   std::unique_ptr<view::Viewer> viewer;  // before any process starts: a port in use is bad input
