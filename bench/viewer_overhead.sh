@@ -42,7 +42,8 @@ without=() with=() shown=()
 for i in $(seq "$runs"); do
   without+=("$(run_once "$work/without-$i")")
 
-  "$herd" view --domain "$domain" --port 0 >"$work/view-$i.log" 2>&1 &
+  # The runs take herd run's default transport, shared memory for open_field: the viewer joins it.
+  "$herd" view --domain "$domain" --port 0 --transport shm >"$work/view-$i.log" 2>&1 &
   view=$!; pids+=("$view")
   for _ in $(seq 200); do grep -q "http://" "$work/view-$i.log" && break; sleep 0.05; done
   url=$(grep -o 'http://127.0.0.1:[0-9]*/' "$work/view-$i.log")
