@@ -170,15 +170,18 @@ int finish(const ValidRun& v, Supervisor& sup, const Outcome& out, const view::V
 Outcome start_and_monitor(const ValidRun& v, const Acquired& a, const Discovery& d, const ChildSetup& setup,
                           Supervisor& sup) {
   Outcome out;
+  out.external = v.o.external;
   try {
     const std::vector<Child> children = build_children(v, a, setup);
     for (const Child& c : children) sup.start(c);
-    spdlog::info("started the world, the sheepdog and {} sheep on domain {}{}, run {}{}; outputs in {}", v.sheep(),
-                 a.lease.domain(), a.lease.chosen() ? " (free: no other herd run uses it)" : "", a.run_id,
+    spdlog::info("started the world, the sheepdog and {} sheep{} on domain {}{}, run {}{}; outputs in {}", v.sheep(),
+                 v.o.external.empty() ? "" : " but the external " + join_names(v.o.external), a.lease.domain(), a.lease.chosen() ? " (free: no other herd run uses it)" : "", a.run_id,
                  a.keys.empty() ? "" : ", DDS Security with the keys in " + a.keys, v.dir.string());
+    print_external(external_agents(v, a, setup), a.run_id);
     const std::unique_ptr<FaultScheduler> faults = make_scheduler(v, a, d, children);
     TickStartWatch tick_start(v.dir / "events.log", a.events_offset);
     out = monitor(sup, faults.get(), tick_start);
+    out.external = v.o.external;
   } catch (const std::exception& e) {
     out.failure = std::string("herd run failed: ") + e.what();
     out.code = kExitRuntime;

@@ -3,6 +3,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace herd::cli {
 
@@ -28,6 +29,7 @@ struct RunOptions {
   int view_port = 8765;           ///< its port on 127.0.0.1 (0: any free port)
   std::string resume;             ///< a run directory to go on with from its last checkpoint
   std::string strategy;           ///< sheepdog strategy (empty: the scenario's sheepdog.strategy)
+  std::vector<std::string> external;  ///< agents herd run leaves to the user ("sheep-4", "sheepdog")
 };
 
 /// From this many sheep on, herd run starts a discovery server (`--discovery auto`) and uses the

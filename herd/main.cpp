@@ -59,6 +59,11 @@ CLI::App* add_run(CLI::App& app, cli::RunOptions& run) {
       ->check(CLI::IsMember({"auto", "simple", "server"}))
       ->capture_default_str();
   run_cmd->add_option("--strategy", run.strategy, "sheepdog strategy (paper, routed; default: the scenario's sheepdog.strategy)");
+  run_cmd->add_option("--external", run.external,
+                      "agents herd run does not start (sheep-4, sheepdog; comma-separated): it prints the "
+                      "command and environment that start each one and waits for them like for its own")
+      ->delimiter(',')
+      ->type_name("NAME[,NAME...]");
   run_cmd->add_flag("--in-process", run.in_process,
                     "run the whole method inside herd itself, without DDS or other processes (the floor "
                     "that shows what distribution costs; lockstep, same outputs)");

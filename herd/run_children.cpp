@@ -55,18 +55,40 @@ std::string agent_log(const ValidRun& v, const std::string& name) {
 
 }  // namespace
 
-std::vector<Child> build_children(const ValidRun& v, const Acquired& a, const ChildSetup& s) {
-  std::vector<Child> children{make_child("world", world_argv(v, a, s), "", s)};
-  children.push_back(make_child("sheepdog",
-                                {(s.bin / "herd-sheepdog").string(), "--log-level", v.o.agent_log_level},
-                                agent_log(v, "sheepdog"), s));
+namespace {
+
+/// The sheepdog and one sheep per id, as herd run starts them.
+std::vector<Child> agents(const ValidRun& v, const ChildSetup& s) {
+  std::vector<Child> agents{make_child("sheepdog",
+                                       {(s.bin / "herd-sheepdog").string(), "--log-level", v.o.agent_log_level},
+                                       agent_log(v, "sheepdog"), s)};
   for (int id : v.scenario.formation.ids) {
     const std::string name = dds::agent_name(id);
-    children.push_back(make_child(
+    agents.push_back(make_child(
         name, {(s.bin / "herd-sheep").string(), "--id", std::to_string(id), "--log-level", v.o.agent_log_level},
         agent_log(v, name), s));
   }
+  return agents;
+}
+
+bool is_external(const ValidRun& v, const Child& c) {
+  return std::find(v.o.external.begin(), v.o.external.end(), c.name) != v.o.external.end();
+}
+
+}  // namespace
+
+std::vector<Child> build_children(const ValidRun& v, const Acquired& a, const ChildSetup& s) {
+  std::vector<Child> children{make_child("world", world_argv(v, a, s), "", s)};
+  for (Child& c : agents(v, s))
+    if (!is_external(v, c)) children.push_back(std::move(c));
   return children;
+}
+
+std::vector<Child> external_agents(const ValidRun& v, const Acquired&, const ChildSetup& s) {
+  std::vector<Child> external;
+  for (Child& c : agents(v, s))
+    if (is_external(v, c)) external.push_back(std::move(c));
+  return external;
 }
 
 }  // namespace herd::cli

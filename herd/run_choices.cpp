@@ -37,7 +37,8 @@ RunEnvironment read_run_environment() {
   return env;
 }
 
-Choice choose_transport(const std::string& requested, const std::string& env, int sheep, bool has_plan) {
+Choice choose_transport(const std::string& requested, const std::string& env, int sheep, bool has_plan,
+                        bool external) {
   // --transport auto asks for the choice whatever $HERD_TRANSPORT says.
   const std::string asked = requested == "auto" ? "" : !requested.empty() ? requested : env;
   const std::string source = !requested.empty() ? "--transport " + requested : "HERD_TRANSPORT=" + env;
@@ -46,6 +47,7 @@ Choice choose_transport(const std::string& requested, const std::string& env, in
                                                 "a fault plan acts on UDP"};
   if (asked == dds::kTransportShm || asked == dds::kTransportUdp) return {asked, source};
   if (sheep >= kLargeFormationSheep) return {dds::kTransportUdp, size_reason(sheep)};
+  if (external) return {dds::kTransportUdp, "auto: an --external agent may run in another container or on another host"};
   return {dds::kTransportShm, size_reason(sheep) + " on one host, no fault plan"};
 }
 

@@ -42,8 +42,14 @@ nlohmann::json summary_of_a_dead_world(const fs::path& dir, const std::string& f
 
 /// Every process's peak RSS, CPU and context switches (every incarnation of each), herd's own
 /// (the supervisor, and the discovery server when it runs one), and the cost per tick.
-void add_usage(nlohmann::json& s, const Supervisor& sup, const std::optional<Supervisor::Usage>& at_tick_start) {
+void add_usage(nlohmann::json& s, const Supervisor& sup, const Outcome& out) {
+  const std::optional<Supervisor::Usage>& at_tick_start = out.at_tick_start;
   nlohmann::json processes = nlohmann::json::object();
+  // The world measures an external agent's round trips and misses like any other's; its
+  // usage is its own process's, which herd run cannot see: null, and said why.
+  for (const std::string& name : out.external)
+    processes[name] = {{"peak_rss_kb", nullptr}, {"cpu_s", nullptr}, {"context_switches", nullptr},
+                       {"external", true}, {"ended", "not known: started outside herd run (--external)"}};
   double cpu_s = 0.0;
   long switches = 0;
   for (const auto& [name, c] : sup.children()) {
@@ -60,6 +66,7 @@ void add_usage(nlohmann::json& s, const Supervisor& sup, const std::optional<Sup
   s["processes"] = processes;
   s["cpu_s"] = cpu_s + cpu_seconds(self);  // every process of the run, startup and shutdown included
   s["context_switches"] = switches + self.ru_nvcsw + self.ru_nivcsw;
+  if (!out.external.empty()) s["external_agents"] = out.external;  // cpu_s and the rest leave them out
   const double ticks = s.value("ticks", 0.0);
   if (at_tick_start && ticks > 0) {
     s["cpu_per_tick_ms"] = (s["cpu_s"].get<double>() - at_tick_start->cpu_s) / ticks * 1e3;
@@ -72,7 +79,7 @@ void add_usage(nlohmann::json& s, const Supervisor& sup, const std::optional<Sup
 nlohmann::json complete_summary(const fs::path& dir, const Supervisor& sup, const Outcome& out) {
   nlohmann::json s = read_summary_file(dir);
   if (s.empty() && !out.failure.empty()) s = summary_of_a_dead_world(dir, out.failure);
-  add_usage(s, sup, out.at_tick_start);
+  add_usage(s, sup, out);
   if (!out.failure.empty()) {
     s["failure"] = out.failure;
     s["exit_code"] = kExitRuntime;

@@ -65,9 +65,11 @@ struct ValidRun {
 ValidRun validate(const RunOptions& options, const RunEnvironment& env);
 
 /// --transport, else $HERD_TRANSPORT, else auto: shared memory for a run on this one host below
-/// kLargeFormationSheep sheep and without a fault plan, UDP otherwise (a plan's fault transport
-/// sits on UDP, and a large formation's shared-memory segments grow with every reader).
-Choice choose_transport(const std::string& requested, const std::string& env, int sheep, bool has_plan);
+/// kLargeFormationSheep sheep, without a fault plan and without external agents, UDP otherwise (a
+/// plan's fault transport sits on UDP, a large formation's shared-memory segments grow with every
+/// reader, and an agent the user starts may run in another container or on another host).
+Choice choose_transport(const std::string& requested, const std::string& env, int sheep, bool has_plan,
+                        bool external = false);
 /// The QoS set of the per-tick topics, and why.
 Choice choose_qos(const std::string& requested, const std::string& env, int sheep, bool lossy);
 /// Whether a fault plan loses messages on some link.
@@ -98,14 +100,22 @@ struct ChildSetup {
   std::filesystem::path bin;  ///< the directory of the herd binaries
 };
 std::vector<std::string> shared_args(const ValidRun& run, const Acquired& acquired, const std::string& qos);
-/// The world first, then the sheepdog and one sheep per id.
+/// The world first, then the sheepdog and one sheep per id, but for the --external agents.
 std::vector<Child> build_children(const ValidRun& run, const Acquired& acquired, const ChildSetup& setup);
+/// What herd run would start for each --external agent: the argv and environment to print.
+std::vector<Child> external_agents(const ValidRun& run, const Acquired& acquired, const ChildSetup& setup);
+/// One line of shell that starts `agent`: the variables of its environment that herd's binaries
+/// read (`shown`, when set there) before its argv, each word quoted where the shell needs it.
+std::string shell_command(const Child& agent, const std::vector<std::string>& shown);
+/// Prints (stdout) and logs the command of each --external agent.
+void print_external(const std::vector<Child>& agents, const std::string& run_id);
 
 /// Step 4, monitor: what the watch loop learnt.
 struct Outcome {
   int code = kExitRuntime;
   std::string failure;  ///< empty: the world ended on its own
   std::optional<Supervisor::Usage> at_tick_start;  ///< usage when ticking started
+  std::vector<std::string> external;  ///< agents the user started (--external): no usage known
 };
 
 /// Finds the world's line that it starts (or, resumed, goes on) ticking in events.log, reading

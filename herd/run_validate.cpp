@@ -79,6 +79,31 @@ void check_combinations(const ValidRun& v) {
         o.scenario + " has " + std::to_string(v.scenario.formation.ids.size() + 1));
 }
 
+/// --external: every name an agent of the scenario, each once, and none the fault plan must
+/// crash or partition (the supervisor cannot signal a process it did not start).
+void check_external(const ValidRun& v) {
+  const std::vector<std::string>& names = v.o.external;
+  if (names.empty()) return;
+  if (v.o.in_process) bad("--external with --in-process: an in-process run has no agent process to leave out");
+  std::vector<std::string> known{"sheepdog"};
+  for (int id : v.scenario.formation.ids) known.push_back(dds::agent_name(id));
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    if (std::find(known.begin(), known.end(), names[k]) == known.end())
+      bad("--external: unknown agent '" + names[k] + "' in " + v.o.scenario + " (known: " + join_names(known) + ")");
+    if (std::find(names.begin(), names.begin() + static_cast<long>(k), names[k]) != names.begin() + static_cast<long>(k))
+      bad("--external: agent '" + names[k] + "' named twice (known: " + join_names(known) + ")");
+  }
+  if (!v.plan) return;
+  auto external = [&](const std::string& p) { return std::find(names.begin(), names.end(), p) != names.end(); };
+  for (const CrashFault& c : v.plan->crashes)
+    if (external(c.process))
+      bad("--external " + c.process + ": the fault plan crashes it, and herd run cannot end a process it did not start");
+  for (const PartitionFault& p : v.plan->partitions)
+    for (const std::string& name : p.processes)
+      if (external(name))
+        bad("--external " + name + ": the fault plan partitions it, and herd run cannot signal a process it did not start");
+}
+
 }  // namespace
 
 namespace {
@@ -121,8 +146,10 @@ ValidRun validate(const RunOptions& options, const RunEnvironment& env) {
     bad("HERD_TRANSPORT: '" + env.transport + "' is neither udp nor shm");
   v.secure = v.o.secure || !v.o.keys.empty();
   v.transport = v.o.in_process ? Choice{"none", "in-process"}
-                               : choose_transport(v.o.transport, env.transport, v.sheep(), v.plan.has_value());
+                               : choose_transport(v.o.transport, env.transport, v.sheep(), v.plan.has_value(),
+                                                  !v.o.external.empty());
   check_combinations(v);
+  check_external(v);
   v.dir = v.o.out_dir.empty() ? fs::path(default_out_dir(v.scenario.def.name)) : fs::path(v.o.out_dir);
   return std::move(v);
 }

@@ -98,6 +98,65 @@ TEST(BuildChildren, EveryChildGetsTheSharedFlagsItsOwnEnvironmentAndTheScenarioC
   EXPECT_EQ(std::getenv("ROS_DISCOVERY_SERVER"), own_before);  // herd's own environment untouched
 }
 
+TEST(ChooseTransport, AutoTakesUdpWhenAnAgentIsExternalButAFlagStays) {
+  const Choice c = choose_transport("", "", 4, false, true);
+  EXPECT_EQ(c.value, "udp");
+  EXPECT_NE(c.why.find("--external"), std::string::npos) << c.why;
+  EXPECT_EQ(choose_transport("shm", "", 4, false, true).value, "shm");
+}
+
+TEST(External, TheNamedAgentsAreLeftOutAndPrintedWithTheRunsFlags) {
+  RunOptions o;
+  o.scenario = kOpenField;
+  o.out_dir = scratch("external").string();
+  o.external = {"sheep-4", "sheepdog"};
+  const ValidRun v = validate(o, RunEnvironment{});
+  EXPECT_EQ(v.transport.value, "udp");
+  Acquired a;
+  a.run_id = "r1";
+  const ChildSetup setup{shared_args(v, a, "reliable"), {"A=1", "ROS_DISCOVERY_SERVER=127.0.0.1:9"}, "/opt/herd bin"};
+  const std::vector<Child> children = build_children(v, a, setup);
+  EXPECT_EQ(children.size(), v.scenario.formation.ids.size());  // the world and 3 of 4 sheep
+  for (const Child& c : children) EXPECT_TRUE(c.name != "sheep-4" && c.name != "sheepdog") << c.name;
+  const std::vector<Child> external = external_agents(v, a, setup);
+  ASSERT_EQ(external.size(), 2u);
+  EXPECT_EQ(external[0].name, "sheepdog");
+  EXPECT_EQ(external[1].name, "sheep-4");
+  const std::string line = shell_command(external[1], {"ROS_DISCOVERY_SERVER", "A", "NOT_SET_HERE"});
+  EXPECT_EQ(line.rfind("ROS_DISCOVERY_SERVER=127.0.0.1:9 A=1 '/opt/herd bin/herd-sheep' --id 4 ", 0), 0u) << line;
+  EXPECT_NE(line.find("--run-id r1"), std::string::npos) << line;
+  EXPECT_NE(line.find("--transport udp"), std::string::npos) << line;
+}
+
+TEST(External, UnknownRepeatedOrFaultedNamesAreRefusedNamingTheFlag) {
+  RunOptions o;
+  o.scenario = kOpenField;
+  o.out_dir = scratch("external_bad").string();
+  for (const std::vector<std::string>& names : std::vector<std::vector<std::string>>{
+           {"sheep-9"}, {"world"}, {"sheep-2", "sheep-2"}}) {
+    o.external = names;
+    try {
+      validate(o, RunEnvironment{});
+      ADD_FAILURE() << names[0] << " was accepted";
+    } catch (const RunError& e) {
+      EXPECT_EQ(e.code(), kExitBadInput);
+      EXPECT_NE(std::string(e.what()).find("--external"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("known: sheepdog, sheep-1, sheep-2, sheep-3, sheep-4"), std::string::npos)
+          << e.what();
+    }
+  }
+  const fs::path plan = scratch("external_plan") / "plan.yaml";
+  std::ofstream(plan) << "faults:\n  crashes:\n    - {process: sheep-2, at: 1.0}\n";
+  o.faults = plan.string();
+  o.external = {"sheep-2"};
+  try {
+    validate(o, RunEnvironment{});
+    ADD_FAILURE() << "a crash of an external agent was accepted";
+  } catch (const RunError& e) {
+    EXPECT_NE(std::string(e.what()).find("crashes it"), std::string::npos) << e.what();
+  }
+}
+
 TEST(TickStartWatch, SeesOnlyLinesWrittenAfterItsOffsetAndWholeOnes) {
   const fs::path events = scratch("watch") / "events.log";
   std::ofstream(events) << "t=0.000 all agents present; tick 0\nt=3.000 end: stopped\n";

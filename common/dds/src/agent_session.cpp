@@ -25,11 +25,13 @@ NodeOptions named(NodeOptions options, const std::string& process) {
 AgentSession::AgentSession(int domain, int agent_id, NodeOptions options)
     : agent_id_(agent_id),
       name_(agent_name(agent_id)),
-      node_(domain, "herd-" + name_, named(std::move(options), agent_name(agent_id))) {
+      node_(domain, "herd-" + name_, named(std::move(options), agent_name(agent_id))),
+      domain_(domain) {
   scenario_reader_ = &node_.reader<msg::ScenarioAnnouncementPubSubType>(
       kScenarioTopic, kDurableReader, [this](msg::ScenarioAnnouncement& a, const fdds::SampleInfo&) {
         {
           std::lock_guard<std::mutex> lock(mutex_);
+          announced_runs_.insert(a.run_id());
           if (!announcement_ && (wanted_run_.empty() || a.run_id() == wanted_run_)) announcement_ = a;
         }
         announced_.notify_all();
@@ -68,6 +70,11 @@ const Scenario& AgentSession::wait_for_scenario(std::chrono::milliseconds timeou
     announced_.wait_for(lock, 200ms, [this] { return announcement_.has_value(); });
     a = announcement_;
   }
+  if (wanted_run_.empty()) {
+    choose_run(std::chrono::steady_clock::now() + kRunSettle);
+    std::lock_guard<std::mutex> lock(mutex_);
+    a = announcement_;
+  }
   if (a->protocol_version() != msg::HERD_PROTOCOL_VERSION)
     throw DdsError("the world of run " + a->run_id() + " speaks protocol version " +
                    std::to_string(a->protocol_version()) + ", this agent " + std::to_string(msg::HERD_PROTOCOL_VERSION));
@@ -81,6 +88,19 @@ const Scenario& AgentSession::wait_for_scenario(std::chrono::milliseconds timeou
                         "scenario '" + scenario_->def.name + "' has no sheep " + std::to_string(agent_id_));
   spdlog::info("scenario '{}' from {} (run {})", scenario_->def.name, a->source(), run_id_);
   return *scenario_;
+}
+
+void AgentSession::choose_run(std::chrono::steady_clock::time_point until) {
+  while (std::chrono::steady_clock::now() < until && !stop_requested()) std::this_thread::sleep_for(50ms);
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (announced_runs_.size() > 1) {
+    std::string runs;
+    for (const std::string& r : announced_runs_) runs += (runs.empty() ? "" : ", ") + r;
+    throw AmbiguousRun(std::to_string(announced_runs_.size()) + " runs are announced on domain " +
+                       std::to_string(domain_) + " (" + runs + "): --run-id is required to choose one");
+  }
+  spdlog::info("joining run {}, the one run announced on domain {} (no --run-id given)", announcement_->run_id(),
+               domain_);
 }
 
 std::unique_ptr<AgentSession> AgentSession::join(int domain, int agent_id, const NodeOptions& options,

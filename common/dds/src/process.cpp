@@ -37,7 +37,7 @@ void add_common_options(CLI::App& app, CommonOptions& options) {
   app.add_option("--keys", options.keys,
                  "keystore directory made by `herd keys`: DDS Security with the identity DIR/<process>/ "
                  "(also: HERD_KEYS)");
-  app.add_option("--run-id", options.run_id, "serve only this run (herd run passes it)");
+  app.add_option("--run-id", options.run_id, "serve only this run (herd run passes it; without it: the one run announced on the domain)");
   app.add_option("--discovery", options.discovery,
                  "simple (default) or static: participants found as with simple, their endpoints read "
                  "from --static-endpoints instead of discovered (default: $HERD_DISCOVERY, else simple)")

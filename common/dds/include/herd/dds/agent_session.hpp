@@ -14,9 +14,17 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
+#include <stdexcept>
 #include <string>
 
 namespace herd::dds {
+
+/// Several runs are announced on the domain and the agent was given no --run-id: bad input.
+class AmbiguousRun : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
 
 class AgentSession {
  public:
@@ -30,8 +38,10 @@ class AgentSession {
   /// other run are ignored. Call before wait_for_scenario.
   void accept_only_run(const std::string& run_id);
 
-  /// Blocks until the world's scenario announcement arrives and builds it. Throws ScenarioError
-  /// when it does not validate, DdsError on timeout or stop signal.
+  /// Blocks until the world's scenario announcement arrives and builds it. Without
+  /// accept_only_run, it listens kRunSettle longer and takes the one run announced (and logs
+  /// which). Throws ScenarioError when it does not validate, DdsError on timeout or stop signal,
+  /// AmbiguousRun when several runs are announced.
   const Scenario& wait_for_scenario(std::chrono::milliseconds timeout);
 
   /// A session with its scenario (wait_for_scenario done), of the run `run_id` (empty: any).
@@ -55,7 +65,12 @@ class AgentSession {
   const std::string& run_id() const { return run_id_; }
   const std::string& name() const { return name_; }
 
+  /// How long an agent without --run-id listens after the first announcement for others: the
+  /// worlds announce every second, so one that discovery found a moment later is heard.
+  static constexpr std::chrono::milliseconds kRunSettle{1500};
+
  private:
+  void choose_run(std::chrono::steady_clock::time_point deadline);
   void on_observation(const msg::Observation& obs);
   void note_unsent(std::uint64_t tick);
 
@@ -65,7 +80,9 @@ class AgentSession {
   std::mutex mutex_;
   std::condition_variable announced_;  // a hundred agents polling cost a loaded machine its discovery
   std::optional<msg::ScenarioAnnouncement> announcement_;
-  std::string wanted_run_;  // empty: the first run announced
+  std::string wanted_run_;  // empty: the one run announced
+  std::set<std::string> announced_runs_;
+  int domain_;
   std::string run_id_;
   std::unique_ptr<Scenario> scenario_;
   Answer answer_;
