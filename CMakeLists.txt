@@ -31,6 +31,7 @@ if(HERD_WITH_DDS)
   add_subdirectory(sheepdog)
   add_subdirectory(herd)     # the user's command
   add_subdirectory(bench)
+  include(cmake/install.cmake)  # the C++ SDK: headers, libraries, IDL, profiles, find_package(herd)
 endif()
 
 option(HERD_WITH_TESTS "Build the tests (off: the binaries only, as scripts/demo.sh and the container image build them)" ON)

@@ -32,5 +32,7 @@ add_library(herd_core STATIC
   src/run_summary.cpp
   src/command_ledger.cpp
 )
-target_include_directories(herd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(herd_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                            $<INSTALL_INTERFACE:include>)
+set_target_properties(herd_core PROPERTIES EXPORT_NAME core)
 target_link_libraries(herd_core PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json)

@@ -17,6 +17,7 @@ add_custom_command(
   VERBATIM)
 
 add_library(herd_msgs STATIC ${HERD_GEN_SOURCES})
-target_include_directories(herd_msgs PUBLIC ${HERD_GEN_DIR})
+target_include_directories(herd_msgs PUBLIC $<BUILD_INTERFACE:${HERD_GEN_DIR}> $<INSTALL_INTERFACE:include/herd_msgs>)
+set_target_properties(herd_msgs PROPERTIES EXPORT_NAME msgs)
 target_compile_options(herd_msgs PRIVATE -w)  # generated code: its warnings are not ours
 target_link_libraries(herd_msgs PUBLIC fastrtps fastcdr)

@@ -18,6 +18,7 @@ add_executable(herd_unit_tests
   unit/test_checkpoint.cpp
   unit/test_generator.cpp
   unit/test_tick_engine.cpp
+  unit/test_registry.cpp
 )
 target_link_libraries(herd_unit_tests PRIVATE herd_core GTest::gmock GTest::gtest_main)
 # topics.hpp spells the topic names; it is header-only and includes no DDS header.
@@ -42,6 +43,11 @@ if(HERD_WITH_DDS)
                    ${CMAKE_BINARY_DIR}/test-runs/generate)
   set_tests_properties(generate_cli PROPERTIES LABELS cli TIMEOUT 120)
   add_subdirectory(containers)
+  # The C++ SDK: installed into a prefix under the build tree, examples/cpp built against it,
+  # its sheep as sheep 4 and as sheep 1 of open_field (domains 150-152; alone: they are shared).
+  add_test(NAME sdk_example
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sdk/sdk_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR} 150)
+  set_tests_properties(sdk_example PROPERTIES LABELS "integration;sdk" TIMEOUT 900 RUN_SERIAL TRUE)
 endif()
 
 if(HERD_WITH_DDS)

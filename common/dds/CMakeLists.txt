@@ -15,8 +15,16 @@ add_library(herd_dds STATIC
 # DDS Security: certificates and signed documents made and checked with OpenSSL (libcrypto),
 # the library Fast DDS's own security plugins use.
 find_package(OpenSSL 3 REQUIRED)
-target_include_directories(herd_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(herd_dds PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                           $<INSTALL_INTERFACE:include>)
+set_target_properties(herd_dds PROPERTIES EXPORT_NAME dds)
 target_link_libraries(herd_dds PUBLIC herd_core herd_msgs fastrtps fastcdr spdlog::spdlog CLI11::CLI11 OpenSSL::Crypto)
+
+# herd_agent: the C++ SDK (herd/agent.hpp): run_sheep and run_sheepdog, the entry points of
+# herd-sheep and herd-sheepdog and of a user's own agents.
+add_library(herd_agent STATIC src/agent_sheep.cpp src/agent_sheepdog.cpp)
+target_link_libraries(herd_agent PUBLIC herd_dds)
+set_target_properties(herd_agent PROPERTIES EXPORT_NAME agent)
 
 # The profiles file travels beside the binaries: build/share/herd/herd_profiles.xml.
 configure_file(${PROJECT_SOURCE_DIR}/config/herd_profiles.xml

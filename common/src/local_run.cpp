@@ -5,6 +5,7 @@
 #include "herd/strategy_registry.hpp"
 
 #include <cmath>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -45,9 +46,11 @@ LocalRunResult run_local(const Scenario& scenario, const LocalRunHooks& hooks) {
   TickEngine engine(scenario, hooks.recorder);
   const WorldModel& world = engine.world();
   const auto dog = make_sheepdog_strategy(scenario.def.dog_strategy, sheepdog_config(scenario), scenario.map);
-  std::vector<SheepController> sheep;
+  // The law the scenario names, from the registry, as herd-sheep takes it.
+  std::vector<std::unique_ptr<SheepLaw>> sheep;
   for (int id : scenario.formation.ids)
-    sheep.emplace_back(scenario.formation, id, scenario.def.control, scenario.def.max_speed_of(id));
+    sheep.push_back(make_sheep_law(scenario.def.sheep_law, scenario.formation, id, scenario.def.control,
+                                   scenario.def.max_speed_of(id)));
 
   LocalRunResult result;
   std::optional<RunEnd> end;
@@ -55,7 +58,7 @@ LocalRunResult run_local(const Scenario& scenario, const LocalRunHooks& hooks) {
     dog->observe_sheep(sheep_positions(world));
     const SheepdogStep ds = dog->step(world.position(kSheepdogId), world.c_F(), world.t());
     if (hooks.on_tick_start) hooks.on_tick_start(world, ds);
-    for (const SheepController& s : sheep) engine.command(s.id(), s.command(world.observe_sheep(s.id())));
+    for (const auto& s : sheep) engine.command(s->id(), s->command(world.observe_sheep(s->id())));
     engine.command(kSheepdogId, ds.v);
     engine.guidance(ds.phase, ds.waypoint);
     if ((end = engine.close_tick())) break;
