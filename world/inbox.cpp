@@ -4,6 +4,8 @@
 #include "herd/dds/process.hpp"
 #include "herd/dds/topics.hpp"
 
+#include <algorithm>
+
 namespace herd::world {
 
 Inbox::Inbox(int agents)
@@ -16,6 +18,10 @@ void Inbox::deliver(const msg::Command& command) {
   if (id < 0 || id >= static_cast<int>(slot_.size())) return;
   counts_[id].commands.received(command.seq());
   counts_[id].observations.report(command.observations_received(), command.observations_lost());
+  if (command.tick() > published_) {
+    if (counts_[id].wrong_tick++ == 0) wrong_ticks_.push_back({id, command.tick(), published_});
+    return;
+  }
   newest_[id] = Arrival{command, now};
   if (command.tick() == expected_ && !slot_[id]) {
     // Also from an agent the world stopped waiting for: that is how it learns it is back.
@@ -26,9 +32,22 @@ void Inbox::deliver(const msg::Command& command) {
   }
 }
 
+void Inbox::published(std::uint64_t tick) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  published_ = tick;
+}
+
+std::vector<Inbox::WrongTick> Inbox::take_wrong_ticks() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<WrongTick> out;
+  out.swap(wrong_ticks_);
+  return out;
+}
+
 void Inbox::expect(std::uint64_t tick, const std::vector<bool>& waiting) {
   std::lock_guard<std::mutex> lock(mutex_);
   expected_ = tick;
+  published_ = std::max(published_, tick);  // its observations go out next
   waiting_ = waiting;
   pending_ = 0;
   for (std::size_t id = 0; id < slot_.size(); ++id) {

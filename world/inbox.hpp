@@ -41,6 +41,16 @@ class Inbox {
   /// Realtime: the newest command of each agent not taken yet.
   std::vector<std::optional<Arrival>> take_newest();
 
+  /// The newest tick whose observations went out: a command tagged with a later one answers no
+  /// observation, and is counted and never applied.
+  void published(std::uint64_t tick);
+  /// An agent's first command with a wrong tick, reported once.
+  struct WrongTick {
+    int agent;
+    std::uint64_t tagged, published;
+  };
+  std::vector<WrongTick> take_wrong_ticks();
+
   /// Agents that said hello since the last call (a restarted agent says it again).
   std::vector<bool> take_hellos();
 
@@ -49,6 +59,7 @@ class Inbox {
   struct LinkCounts {
     SequenceTracker commands;
     ReportedCounts observations;
+    std::uint64_t wrong_tick = 0;  ///< commands tagged with a tick not observed yet (not applied)
   };
   std::vector<LinkCounts> link_counts() const;
 
@@ -56,6 +67,8 @@ class Inbox {
   mutable std::mutex mutex_;
   std::condition_variable cv_;
   std::uint64_t expected_ = 0;
+  std::uint64_t published_ = 0;
+  std::vector<WrongTick> wrong_ticks_;  // not yet reported
   int pending_ = 0;
   std::vector<bool> waiting_;
   std::vector<std::optional<Arrival>> slot_;

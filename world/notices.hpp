@@ -34,6 +34,17 @@ class Notices {
     out.swap(refused_);
     return out;
   }
+  /// A hello for an agent id the scenario does not have (DDS thread).
+  void unknown(int agent) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    unknown_.push_back(agent);
+  }
+  std::deque<int> take_unknown() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::deque<int> out;
+    out.swap(unknown_);
+    return out;
+  }
   void fault(const msg::FaultNotice& notice) {
     std::lock_guard<std::mutex> lock(mutex_);
     faults_.push_back(notice);
@@ -50,6 +61,7 @@ class Notices {
   std::deque<Liveliness> liveliness_;
   std::deque<msg::FaultNotice> faults_;
   std::deque<Refused> refused_;
+  std::deque<int> unknown_;
 };
 
 }  // namespace herd::world

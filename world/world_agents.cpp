@@ -43,18 +43,43 @@ void WorldApp::handle_notices() {
     if (!n.alive) mark_down(n.agent, "its DDS participant left");
   }
   for (const msg::FaultNotice& f : faults) note_fault(f);
-  for (const Notices::Refused& r : notices_.take_refused()) {
-    const std::string line = "refused a hello from " + agent_name(r.agent) + ": it speaks protocol version " +
-                             std::to_string(r.version) + ", this world " + std::to_string(msg::HERD_PROTOCOL_VERSION);
-    recorder_.event(t(), line);
-    spdlog::error("{}", line);
-  }
+  report_hellos();
+  report_wrong_ticks();
   // A restarted agent says hello again once it has the scenario and its endpoints.
   const std::vector<bool> hello = inbox_.take_hellos();
   for (int id = 0; id < agents_; ++id)
     if (hello[id] && !ledger_.agent(id).up) mark_up(id, "hello after a restart");
   if (now_ns() - wall_.last_announce_ns > 1'000'000'000) announce();
   report_foreign(false);
+}
+
+void WorldApp::report_hellos() {
+  for (const Notices::Refused& r : notices_.take_refused()) {
+    if (!refused_hellos_.insert({r.agent, r.version}).second) continue;  // an agent repeats its hello
+    const std::string line = "refused a hello from " + agent_name(r.agent) + ": it speaks protocol version " +
+                             std::to_string(r.version) + ", this world " + std::to_string(msg::HERD_PROTOCOL_VERSION);
+    recorder_.event(t(), line);
+    spdlog::error("{}", line);
+  }
+  for (int id : notices_.take_unknown()) {
+    if (!unknown_hellos_.insert(id).second) continue;
+    const std::string line = "ignored a hello for " + (id >= 0 ? agent_name(id) : "agent " + std::to_string(id)) +
+                             ": scenario '" + scenario_.def.name + "' has no such agent (sheepdog, sheep-1 .. sheep-" +
+                             std::to_string(agents_ - 1) + ")";
+    recorder_.event(t(), line);
+    spdlog::warn("{}", line);
+  }
+}
+
+void WorldApp::report_wrong_ticks() {
+  for (const Inbox::WrongTick& w : inbox_.take_wrong_ticks()) {
+    const std::string line = agent_name(w.agent) + " tagged a command with tick " + std::to_string(w.tagged) +
+                             " at tick " + std::to_string(w.published) +
+                             ": not applied (a command carries the tick of the observation it answers); "
+                             "counted in commands_wrong_tick, reported once";
+    recorder_.event(t(), line);
+    spdlog::warn("{}", line);
+  }
 }
 
 int WorldApp::leave_for(const std::string& rival) {

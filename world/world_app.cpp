@@ -96,6 +96,10 @@ void WorldApp::open_endpoints() {
   node_.reader<msg::HelloPubSubType>(dds::kHelloTopic, dds::kNoticeReader,
                                      [this](msg::Hello& h, const dds::fdds::SampleInfo& info) {
                                        if (h.run_id() != run_id_) return;
+                                       if (h.agent() < 0 || h.agent() >= agents_) {
+                                         notices_.unknown(h.agent());
+                                         return;
+                                       }
                                        if (h.protocol_version() != msg::HERD_PROTOCOL_VERSION) {
                                          notices_.refused(h.agent(), h.protocol_version());
                                          return;
@@ -126,6 +130,7 @@ bool WorldApp::wait_for_agents() {
   while (!stop_requested() && !guard_.rival()) {
     // Re-announce: a late joiner sometimes misses the transient-local sample.
     if (now_ns() - wall_.last_announce_ns > 1'000'000'000) announce();
+    report_hellos();  // refused and unknown ones at once: they may be why an agent is missing
     const std::vector<bool> fresh = inbox_.take_hellos();
     std::vector<std::string> missing;
     for (int id = 0; id < agents_; ++id) {

@@ -23,6 +23,8 @@
 
 #include <map>
 #include <optional>
+#include <set>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -69,6 +71,9 @@ class WorldApp {
   void handle_notices();
   void note_fault(const msg::FaultNotice& f);
   void report_foreign(bool all);  // foreign command writers into events.log (command_gate.hpp)
+  void report_hellos();  // refused and unknown hellos into events.log, once each
+  void report_wrong_ticks();  // an agent's first command tagged with a tick not observed yet
+  std::uint64_t wrong_ticks() const;
   void mark_down(int id, const std::string& why);
   void mark_up(int id, const std::string& why);
   void report_progress(bool force);
@@ -126,6 +131,8 @@ class WorldApp {
   StatePublisher state_;  // herd/state for observers
   std::vector<FaultWindow> windows_;
   std::map<std::string, std::uint64_t> refused_writes_;  // by kind of sample
+  std::set<std::pair<int, unsigned>> refused_hellos_;  // (agent, version) reported
+  std::set<int> unknown_hellos_;                       // agent ids reported
   msg::Observation observation_;
 
   // Checkpoints (herd/checkpoint.hpp): every so many ticks, and what earlier worlds of this run

@@ -95,12 +95,19 @@ nlohmann::json WorldApp::transport_summary() const {
           {"secure", !options_.node.keys.empty()}};
 }
 
+std::uint64_t WorldApp::wrong_ticks() const {
+  std::uint64_t n = 0;
+  for (const Inbox::LinkCounts& c : inbox_.link_counts()) n += c.wrong_tick;
+  return n;
+}
+
 nlohmann::json WorldApp::commands_summary() const {
   return {{"commands_missed", ledger_.total_missed()},
           {"commands_rejected", ledger_.total_rejected()},
           {"commands_late", ledger_.total_late()},
           {"commands_unanswered", ledger_.lost_commands()},
-          {"foreign_commands", gate_.foreign_commands()}};
+          {"foreign_commands", gate_.foreign_commands()},
+          {"commands_wrong_tick", wrong_ticks()}};
 }
 
 nlohmann::json WorldApp::checkpoint_summary() const {
@@ -142,6 +149,7 @@ nlohmann::json WorldApp::agents_summary() const {
                                  {"commands_rejected", a.rejected},
                                  {"commands_late", a.late},
                                  {"commands_lost", counts[id].commands.lost()},
+                                 {"commands_wrong_tick", counts[id].wrong_tick},
                                  {"observations_lost", counts[id].observations.lost()}};
   }
   return per_agent;

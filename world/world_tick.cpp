@@ -13,6 +13,7 @@ using Clock = std::chrono::steady_clock;
 
 void WorldApp::publish_observations() {
   wall_.tick_sent_ns = now_ns();
+  inbox_.published(tick());
   observation_.tick(tick());
   observation_.t(t());
   for (int id = 0; id < agents_; ++id) {

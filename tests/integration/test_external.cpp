@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 
 namespace herd::test {
@@ -21,6 +22,8 @@ pid_t start_run(const std::string& dir, int domain, const std::vector<std::strin
   std::vector<std::string> argv{bin("herd"), "run", source("scenarios/open_field.yaml"), "--out", dir,
                                 "--domain", std::to_string(domain), "--no-plot"};
   argv.insert(argv.end(), extra.begin(), extra.end());
+  // An earlier run's log would show an earlier run's command (and run id).
+  std::filesystem::remove(dir + ".log");
   return spawn(argv, dir + ".log");
 }
 

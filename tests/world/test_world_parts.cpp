@@ -45,6 +45,23 @@ TEST(Inbox, WaitsForEveryAgentItExpectsAndNoLonger) {
   EXPECT_FALSE(got[2]);
 }
 
+TEST(Inbox, ACommandForATickNotPublishedIsNeitherTakenNorLateButCountedAndReportedOnce) {
+  Inbox inbox(2);
+  inbox.expect(5, {true, true});
+  inbox.deliver(command(1, 1005));
+  inbox.deliver(command(1, 1006));
+  EXPECT_FALSE(inbox.take_expected()[1]);
+  EXPECT_TRUE(inbox.take_late().empty());
+  EXPECT_FALSE(inbox.take_newest()[1]);
+  const auto wrong = inbox.take_wrong_ticks();
+  ASSERT_EQ(wrong.size(), 1u);
+  EXPECT_EQ(wrong[0].agent, 1);
+  EXPECT_EQ(wrong[0].tagged, 1005u);
+  EXPECT_EQ(wrong[0].published, 5u);
+  EXPECT_EQ(inbox.link_counts()[1].wrong_tick, 2u);
+  EXPECT_TRUE(inbox.take_wrong_ticks().empty());
+}
+
 TEST(Inbox, ACommandForAnEarlierTickIsLateAndAHelloIsNoCommand) {
   Inbox inbox(2);
   inbox.expect(5, {true, true});
