@@ -5,10 +5,13 @@
 #   (c) a table, the targets (PASS/FAIL each) and $BUILD_DIR/bench-results.json,
 #   (d) the same run secure and plain (bench/secure_overhead.sh), and with a viewer attached and
 #       without (bench/viewer_overhead.sh), and the cost of the world's checkpoints
-#       (bench/checkpoint_cost.sh), each against its target.
+#       (bench/checkpoint_cost.sh), each against its target, and open_field with sheep 4 as the
+#       C++ SDK example against the all-herd run (bench/sdk.sh).
 # `bench.sh --scale` runs the scale benchmark instead (bench/scale.sh: 4 to 100 sheep).
 # `bench.sh --strategies` runs the strategy benchmark instead (bench/strategies.sh: every sheepdog
 # strategy on the shipped scenarios and on generated hard maps, in-process).
+# `bench.sh --sdk` runs only the SDK benchmark (bench/sdk.sh: open_field with sheep 4 as the C++
+# SDK example against the all-herd run; bench.sh's default run includes it).
 # Exit status: 0 when every target is met, 1 otherwise (or when a step failed).
 #
 # Environment: BUILD_DIR (default build), BENCH_TARGETS (the five binaries; "all": everything),
@@ -17,6 +20,7 @@
 set -euo pipefail
 if [ "${1:-}" = --scale ]; then shift; exec "$(dirname "${BASH_SOURCE[0]}")/../bench/scale.sh" "$@"; fi
 if [ "${1:-}" = --strategies ]; then shift; exec "$(dirname "${BASH_SOURCE[0]}")/../bench/strategies.sh" "$@"; fi
+if [ "${1:-}" = --sdk ]; then shift; exec "$(dirname "${BASH_SOURCE[0]}")/../bench/sdk.sh" "$@"; fi
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
@@ -255,4 +259,8 @@ echo "== a viewer attached (bench/viewer_overhead.sh) =="
 echo
 echo "== world checkpoints (bench/checkpoint_cost.sh) =="
 "$ROOT/bench/checkpoint_cost.sh" --build "$BUILD_DIR" --domain "$RUN_DOMAIN" || STATUS=1
+
+echo
+echo "== an agent of your own (bench/sdk.sh) =="
+"$ROOT/bench/sdk.sh" --build "$BUILD_DIR" --domain "$RUN_DOMAIN" || STATUS=1
 exit "$STATUS"
