@@ -27,6 +27,42 @@ def lost_events(run_dir):
         return None
 
 
+def tries_of(out, n):
+    """The run directories of every try at n sheep: runN, then runN.2, runN.3, ..."""
+    dirs = [os.path.join(out, "run%d" % n)]
+    k = 2
+    while os.path.isdir(os.path.join(out, "run%d.%d" % (n, k))):
+        dirs.append(os.path.join(out, "run%d.%d" % (n, k)))
+        k += 1
+    return dirs
+
+
+def started(summary):
+    """A try started when the world ticked: it has a startup time and a real-time factor."""
+    return bool(summary) and summary.get("startup_s") is not None and bool(summary.get("real_time_factor"))
+
+
+def percentile(values, q):
+    v = sorted(values)
+    return v[min(len(v) - 1, int(round(q * (len(v) - 1))))] if v else None
+
+
+def starts_for(out, n):
+    """How many tries started, their startup p50 / max, lost agents in all tries, and RTF p50."""
+    runs = [(d, load(os.path.join(d, "summary.json"))) for d in tries_of(out, n)]
+    ok = [(d, s) for d, s in runs if started(s)]
+    startups = [s["startup_s"] for _, s in ok]
+    lost = [lost_events(d) for d, _ in runs]
+    return {
+        "tries": len(runs),
+        "started": len(ok),
+        "startup_p50_s": percentile(startups, 0.5),
+        "startup_max_s": max(startups) if startups else None,
+        "lost_in_all_tries": sum(x for x in lost if x is not None),
+        "real_time_factor_p50": percentile([s["real_time_factor"] for _, s in ok], 0.5),
+    }
+
+
 def row_for(out, n):
     s = load(os.path.join(out, "run%d" % n, "summary.json")) or {}
     local = load(os.path.join(out, "local%d" % n, "summary.json")) or {}
@@ -47,6 +83,7 @@ def row_for(out, n):
         "lost_events": lost_events(os.path.join(out, "run%d" % n)),
         "commands_missed": s.get("commands_missed"),
         "in_process_real_time_factor": local.get("real_time_factor"),
+        **starts_for(out, n),
     }
 
 
@@ -69,28 +106,40 @@ def main():
             fmt(r["sheep_peak_rss_mib"], "{:.1f}"), r["lost_events"], fmt(r["in_process_real_time_factor"], "{:.0f}"),
             r["discovery"].split(" (")[0]))
 
+    print()
+    print("| sheep | started / tries | startup p50 / max s | lost (all tries) | real-time factor p50 |")
+    print("|---:|---:|---:|---:|---:|")
+    for r in rows:
+        print("| %d | %d / %d | %s / %s | %d | %s |" % (
+            r["sheep"], r["started"], r["tries"], fmt(r["startup_p50_s"]), fmt(r["startup_max_s"]),
+            r["lost_in_all_tries"], fmt(r["real_time_factor_p50"])))
+
     by_n = {r["sheep"]: r for r in rows}
     targets = []
 
     def target(name, value, ok):
         targets.append((name, value, bool(ok)))
 
-    for n, startup, rtf in ((64, 10.0, 2.0), (100, 15.0, 1.0)):
+    for n, startup, rtf in ((64, 5.0, 2.0), (100, 15.0, 1.0)):
         r = by_n.get(n)
         if r is None:
             continue
-        target("%d sheep: startup <= %.0f s" % (n, startup), r["startup_s"],
-               r["startup_s"] is not None and r["startup_s"] <= startup)
-        target("%d sheep: real-time factor >= %.0f" % (n, rtf), r["real_time_factor"],
-               r["real_time_factor"] is not None and r["real_time_factor"] >= rtf)
+        target("%d sheep: %d of %d tries started" % (n, r["started"], r["tries"]), r["started"],
+               r["started"] == r["tries"])
+        target("%d sheep: startup max <= %.0f s" % (n, startup), r["startup_max_s"],
+               r["startup_max_s"] is not None and r["startup_max_s"] <= startup)
+        target("%d sheep: real-time factor p50 >= %.0f" % (n, rtf), r["real_time_factor_p50"],
+               r["real_time_factor_p50"] is not None and r["real_time_factor_p50"] >= rtf)
     if 4 in by_n and 64 in by_n:
         a, b = by_n[4]["cpu_per_tick_ms"], by_n[64]["cpu_per_tick_ms"]
         ratio = b / a if a and b else None
         target("CPU per tick at 64 sheep <= 20 x at 4", ratio, ratio is not None and ratio <= 20.0)
     for r in rows:
+        if r["sheep"] > 100:
+            continue  # past the targets: run once to show where the next limit is
         target("%d sheep: each sheep peak RSS <= 25 MB" % r["sheep"], r["sheep_peak_rss_mib"],
                r["sheep_peak_rss_mib"] is not None and r["sheep_peak_rss_mib"] * 1.048576 <= 25.0)
-        target("%d sheep: no lost event" % r["sheep"], r["lost_events"], r["lost_events"] == 0)
+        target("%d sheep: no lost event in any try" % r["sheep"], r["lost_in_all_tries"], r["lost_in_all_tries"] == 0)
 
     print()
     print("== targets ==")

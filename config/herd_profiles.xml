@@ -41,12 +41,18 @@
 
     <!-- UDP only. Any message from a peer renews its lease, so the lease runs out only when a
          peer has sent nothing at all for 1.5 s: quick to notice a dead process, slow enough that
-         a loaded machine does not kill healthy ones. -->
+         a loaded machine does not kill healthy ones.
+         mutation_tries: every process's first participant asks for the same port (participant id
+         0) and Fast DDS tries the next one (+2) at most this many times, 100 by default: the
+         102nd participant of a host would find no port. 1000 leaves room for 200 sheep and more
+         (past about 120 participants their ports reach into the next domain's range: a run of
+         200 sheep needs the next domain free). -->
     <participant profile_name="herd_participant">
       <rtps>
         <userTransports><transport_id>herd_udpv4</transport_id></userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
         <builtin>
+          <mutation_tries>1000</mutation_tries>
           <discovery_config>
             <leaseDuration><sec>1</sec><nanosec>500000000</nanosec></leaseDuration>
             <leaseAnnouncement><sec>0</sec><nanosec>250000000</nanosec></leaseAnnouncement>
@@ -61,6 +67,7 @@
         <userTransports><transport_id>herd_shm</transport_id></userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
         <builtin>
+          <mutation_tries>1000</mutation_tries>
           <discovery_config>
             <leaseDuration><sec>1</sec><nanosec>500000000</nanosec></leaseDuration>
             <leaseAnnouncement><sec>0</sec><nanosec>250000000</nanosec></leaseAnnouncement>

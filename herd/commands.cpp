@@ -10,6 +10,7 @@
 #include "view/view_command.hpp"
 
 #include "herd/dds/discovery_server.hpp"
+#include "herd/dds/static_endpoints.hpp"
 #include "herd/dds/process.hpp"
 #include "herd/file_io.hpp"
 #include "herd/plan_json.hpp"
@@ -19,6 +20,7 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -86,50 +88,66 @@ constexpr const char* kDiscoveryVariable = "ROS_DISCOVERY_SERVER";
 
 /// How the run's participants find each other. A discovery server's address reaches the children
 /// through ROS_DISCOVERY_SERVER in their environment, which makes Fast DDS turn a participant
-/// into a client of that server; simple discovery removes a variable herd was started with.
+/// into a client of that server; the hub's through --hub. herd's own participants (the viewer's,
+/// the fault scheduler's) get the same through their NodeOptions (own_options).
 struct Discovery {
   std::unique_ptr<dds::DiscoveryServer> server;
   EnvChanges changes;  ///< for every child
-  bool own_differs = false;  ///< herd's own environment says otherwise (own_participant)
+  std::vector<std::string> args;  ///< for every child: --hub ADDRESS:PORT under the star
+  std::string hub;               ///< the star's hub, the world's participant; empty otherwise
+  std::string static_endpoints;  ///< under the star: the run's static endpoint file
+  std::string discovery_server;  ///< the server herd's own participants are clients of
 };
 
-Discovery start_discovery(const ValidRun& v, const RunEnvironment& env, int domain) {
+/// The star: the world's participant the hub on a free port, and (without DDS Security, which
+/// static endpoints do not work with) every endpoint of the run declared in RUN_DIR's static
+/// endpoint file, so that no endpoint discovery traffic converges on the world either.
+void start_star(const ValidRun& v, const std::string& qos, Discovery& d) {
+  d.hub = "127.0.0.1:" + std::to_string(dds::free_udp_port("127.0.0.1"));
+  d.args = {"--hub", d.hub};
+  if (v.secure) return;
+  d.static_endpoints = (v.dir / "static_endpoints.xml").string();
+  const auto& ids = v.scenario.formation.ids;
+  dds::write_static_endpoints(d.static_endpoints, ids.empty() ? 0 : *std::max_element(ids.begin(), ids.end()), qos);
+  d.args.insert(d.args.end(), {"--discovery", dds::kDiscoveryStatic, "--static-endpoints", d.static_endpoints});
+}
+
+Discovery start_discovery(const ValidRun& v, const RunEnvironment& env, int domain, const std::string& qos) {
   const bool external = !env.discovery_server.empty();
   const Choice c = choose_discovery(v.o.discovery, v.sheep(), v.secure, v.transport.value == dds::kTransportShm,
                                     external);
   Discovery d;
   if (c.value == "simple") {
     d.changes[kDiscoveryVariable] = std::nullopt;
-    d.own_differs = external;
     spdlog::info("discovery: simple, every participant announces itself by multicast ({})", c.why);
+  } else if (c.value == "star") {
+    d.changes[kDiscoveryVariable] = std::nullopt;
+    start_star(v, qos, d);
+    spdlog::info("discovery: star, every participant announces itself to the world at {} only, no multicast, {} ({})",
+                 d.hub, d.static_endpoints.empty() ? "endpoints discovered" : "endpoints from " + d.static_endpoints,
+                 c.why);
   } else if (c.value == "external") {
+    d.discovery_server = env.discovery_server;
     spdlog::info("discovery: the servers at {} ({})", env.discovery_server, c.why);
   } else {
     d.server = std::make_unique<dds::DiscoveryServer>(domain);
     d.changes[kDiscoveryVariable] = d.server->locator();
-    d.own_differs = true;
+    d.discovery_server = d.server->locator();
     spdlog::info("discovery: server at {} ({})", d.server->locator(), c.why);
   }
   if (v.o.statistics) d.changes["FASTDDS_STATISTICS"] = kStatisticsTopics;
   return d;
 }
 
-/// herd's own participants (the viewer's, the fault scheduler's) must discover like the children,
-/// and Fast DDS reads ROS_DISCOVERY_SERVER only from the environment as a participant is created
-/// (NodeOptions cannot name a server). So while one of them is created, and only when the
-/// children's value differs from herd's own, the variable holds theirs; then it is put back.
-template <class Make>
-auto own_participant(const Discovery& d, Make make) {
-  if (!d.own_differs) return make();
-  const char* before = std::getenv(kDiscoveryVariable);
-  const std::optional<std::string> saved = before ? std::optional<std::string>(before) : std::nullopt;
-  const auto& value = d.changes.at(kDiscoveryVariable);
-  value ? setenv(kDiscoveryVariable, value->c_str(), 1) : unsetenv(kDiscoveryVariable);
-  struct Restore {
-    const std::optional<std::string>& saved;
-    ~Restore() { saved ? setenv(kDiscoveryVariable, saved->c_str(), 1) : unsetenv(kDiscoveryVariable); }
-  } restore{saved};
-  return make();
+/// herd's own participants discover like the children: through the hub or the server.
+dds::NodeOptions own_options(const Discovery& d, dds::NodeOptions o) {
+  o.hub = d.hub;
+  o.discovery_server = d.discovery_server;
+  if (!d.static_endpoints.empty()) {
+    o.discovery = dds::kDiscoveryStatic;
+    o.static_endpoints = d.static_endpoints;
+  }
+  return o;
 }
 
 /// The fault plan's crashes and partitions, acted on by the supervisor on the world's clock.
@@ -144,10 +162,8 @@ std::unique_ptr<FaultScheduler> make_scheduler(const ValidRun& v, const Acquired
   // Without --resume in the world's template: the scheduler adds it when it restarts the world.
   auto& argv = templates.at("world").argv;
   argv.erase(std::remove(argv.begin(), argv.end(), std::string("--resume")), argv.end());
-  return own_participant(d, [&] {
-    return std::make_unique<FaultScheduler>(*v.plan, a.lease.domain(), templates, supervisor, a.run_id,
-                                            v.resume ? v.resume->t : -1.0);
-  });
+  return std::make_unique<FaultScheduler>(*v.plan, a.lease.domain(), templates, own_options(d, supervisor), a.run_id,
+                                          v.resume ? v.resume->t : -1.0);
 }
 
 /// Stops what still runs, completes summary.json, draws and prints; returns the exit status.
@@ -195,14 +211,16 @@ int run_processes(const ValidRun& v, const RunEnvironment& env) {
   const Choice qos = choose_qos(v.o.qos, env.qos, v.sheep(), loses_messages(v.plan));
   spdlog::info("qos: {} ({})", qos.value, qos.why);
   spdlog::info("transport: {} ({})", v.transport.value, v.transport.why);
-  const Discovery d = start_discovery(v, env, a.lease.domain());
-  const ChildSetup setup{shared_args(v, a, qos.value), child_environment(env.variables, d.changes), exe_dir()};
+  const Discovery d = start_discovery(v, env, a.lease.domain(), qos.value);
+  ChildSetup setup{shared_args(v, a, qos.value), child_environment(env.variables, d.changes), exe_dir()};
+  setup.shared_args.insert(setup.shared_args.end(), d.args.begin(), d.args.end());
   std::unique_ptr<view::Viewer> viewer;  // before any process starts: a port in use is bad input
-  if (v.o.view)
-    if (const int bad = own_participant(d, [&] {
-          return open_run_viewer(a.lease.domain(), v.o.view_port, a.keys, v.transport.value, viewer);
-        }))
-      return bad;
+  if (v.o.view) {
+    dds::NodeOptions node;
+    node.keys = a.keys;
+    node.transport = v.transport.value;
+    if (const int bad = open_run_viewer(a.lease.domain(), v.o.view_port, own_options(d, node), viewer)) return bad;
+  }
   Supervisor sup;
   const Outcome out = start_and_monitor(v, a, d, setup, sup);
   return finish(v, sup, out, viewer.get());
@@ -243,6 +261,9 @@ int run(const RunOptions& options) {
   setup_logging("herd", "info");
   install_stop_signals();
   const RunEnvironment env = read_run_environment();
+  // Read once above; from here on herd's own participants are told how to discover in their
+  // NodeOptions, and Fast DDS must not turn them into clients of a server they were not given.
+  unsetenv(kDiscoveryVariable);
   std::optional<ValidRun> v;
   try {
     v.emplace(validate(options, env));

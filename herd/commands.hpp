@@ -19,7 +19,7 @@ struct RunOptions {
   std::string qos;                ///< QoS set of the per-tick topics (empty: $HERD_QOS, else reliable)
   std::string miss_policy;        ///< lockstep: hold or zero (empty: the scenario's)
   std::string transport;          ///< auto, udp or shm (empty: $HERD_TRANSPORT, else auto; a fault plan forces udp)
-  std::string discovery = "auto"; ///< auto, simple (multicast) or server (one inside herd run)
+  std::string discovery = "auto"; ///< auto, simple (multicast), server (one inside herd run) or star (around the world)
   bool statistics = false;        ///< Fast DDS statistics DataWriters in every process
   bool in_process = false;        ///< the whole method in herd itself (run_local): no DDS, no processes
   bool secure = false;            ///< DDS Security: every process with its own identity (keys.hpp)
@@ -33,6 +33,9 @@ struct RunOptions {
 /// From this many sheep on, herd run starts a discovery server (`--discovery auto`) and uses the
 /// QoS set reliable_large (no --qos, no $HERD_QOS).
 constexpr int kLargeFormationSheep = 16;
+/// From this many sheep on, `--discovery auto` takes the unicast star around the world: Fast DDS
+/// 2.9.1's discovery server leaves some of 100 clients matched on one side only.
+constexpr int kStarSheep = 64;
 
 int run(const RunOptions& options);
 int plan(const std::string& scenario);

@@ -52,11 +52,13 @@ CLI::App* add_run(CLI::App& app, cli::RunOptions& run) {
   run_cmd->add_flag_callback("--udp", [&run] { run.transport = "udp"; }, "same as --transport udp");
   run_cmd->add_option("--discovery", run.discovery,
                       "simple (every participant announces itself to all, by multicast), server (a "
-                      "discovery server inside herd run: each process learns only its peers), or auto: "
-                      "server from " + std::to_string(cli::kLargeFormationSheep) +
-                          " sheep (not with --secure or shm, whose runs discover by multicast), or the "
+                      "discovery server inside herd run: each process learns only its peers), star (every "
+                      "process announces itself to the world's participant only, by unicast, no multicast), or "
+                      "auto: server from " + std::to_string(cli::kLargeFormationSheep) + " sheep, star from " +
+                          std::to_string(cli::kStarSheep) +
+                          " (not with --secure or shm, whose runs discover by multicast), or the "
                           "servers ROS_DISCOVERY_SERVER names")
-      ->check(CLI::IsMember({"auto", "simple", "server"}))
+      ->check(CLI::IsMember({"auto", "simple", "server", "star"}))
       ->capture_default_str();
   run_cmd->add_option("--strategy", run.strategy, "sheepdog strategy (paper, routed; default: the scenario's sheepdog.strategy)");
   run_cmd->add_flag("--in-process", run.in_process,

@@ -73,6 +73,8 @@ Choice choose_discovery(const std::string& requested, int sheep, bool secure, bo
   if (secure) return {"simple", "auto, secure: " + std::string(kNoSecureServer)};
   if (shm) return {"simple", "auto, shared memory: the server listens on UDP"};
   if (external) return {"external", "ROS_DISCOVERY_SERVER is set"};
+  if (sheep >= kStarSheep)
+    return {"star", "auto: " + std::to_string(sheep) + " >= " + std::to_string(kStarSheep) + " sheep"};
   return {sheep >= kLargeFormationSheep ? "server" : "simple", size_reason(sheep)};
 }
 

@@ -72,7 +72,7 @@ Choice choose_transport(const std::string& requested, const std::string& env, in
 Choice choose_qos(const std::string& requested, const std::string& env, int sheep, bool lossy);
 /// Whether a fault plan loses messages on some link.
 bool loses_messages(const std::optional<FaultPlan>& plan);
-/// How the participants discover each other: simple, server or external, and why.
+/// How the participants discover each other: simple, server, star or external, and why.
 Choice choose_discovery(const std::string& requested, int sheep, bool secure, bool shm, bool external);
 
 /// Step 2, acquire: the domain lease, the run id, the keys and the run directory's own files.

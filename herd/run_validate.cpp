@@ -68,6 +68,8 @@ void check_combinations(const ValidRun& v) {
   if (v.secure && o.statistics) bad("--statistics with --secure: the permissions grant no Fast DDS statistics topic");
   if (v.transport.value == dds::kTransportShm && o.discovery == "server")
     bad("--discovery server with --transport shm: the server listens on UDP");
+  if (v.transport.value == dds::kTransportShm && o.discovery == "star")
+    bad("--discovery star with --transport shm: the hub listens on UDP");
   if (v.secure && o.discovery == "server") bad("--discovery server with --secure: " + std::string(kNoSecureServer));
   if (v.secure && o.in_process) bad("--in-process with --secure: an in-process run has no participant to secure");
   // No process boundary to inject a fault at, and no wall clock to tick on.

@@ -20,6 +20,7 @@ using Clock = std::chrono::steady_clock;
 namespace {
 dds::NodeOptions as_world(dds::NodeOptions o) {
   o.process = "world";
+  o.is_hub = !o.hub.empty();  // under the star the world's participant is the one all others find
   return o;
 }
 

@@ -12,7 +12,9 @@ namespace herd::world {
 
 namespace {
 // Fast DDS turns every participant into a client of the servers ROS_DISCOVERY_SERVER names.
-std::string discovery_mode() {
+std::string discovery_mode(const dds::NodeOptions& node) {
+  const std::string endpoints = node.discovery == dds::kDiscoveryStatic ? ", static endpoints" : "";
+  if (!node.hub.empty()) return "star (hub " + node.hub + ", unicast" + endpoints + ")";
   const char* servers = std::getenv("ROS_DISCOVERY_SERVER");
   return servers && *servers ? std::string("server ") + servers + " (ROS_DISCOVERY_SERVER)"
                              : std::string("simple (multicast)");
@@ -88,7 +90,7 @@ nlohmann::json WorldApp::transport_summary() const {
   const bool adaptive = deadline_.params().floor_ms < deadline_.params().ceiling_ms;
   return {{"qos", options_.node.qos},
           {"transport", options_.node.faults ? "udp+faults" : options_.node.transport},
-          {"discovery", discovery_mode()},
+          {"discovery", discovery_mode(options_.node)},
           {"miss_policy", to_string(scenario_.def.simulation.miss_policy)},
           {"deadline_ms", deadline_.deadline_ms()},
           {"deadline", adaptive ? "adaptive" : "fixed"},

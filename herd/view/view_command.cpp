@@ -54,11 +54,12 @@ int check_run_viewer_port(int port) {
   return 0;
 }
 
-int open_run_viewer(int domain, int port, const std::string& keys, const std::string& transport,
-                    std::unique_ptr<view::Viewer>& out) {
+int open_run_viewer(int domain, int port, const dds::NodeOptions& node, std::unique_ptr<view::Viewer>& out) {
   view::ViewerOptions v;
-  v.keys = keys;
-  v.transport = transport;
+  v.keys = node.keys;
+  v.transport = node.transport;
+  v.hub = node.hub;
+  v.discovery_server = node.discovery_server;
   v.domain = domain;
   v.port = port;
   v.web_dir = share_file("web").string();

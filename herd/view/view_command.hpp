@@ -3,6 +3,8 @@
 
 #include "viewer.hpp"
 
+#include "herd/dds/node.hpp"
+
 #include <memory>
 #include <optional>
 #include <string>
@@ -23,9 +25,9 @@ int view(const ViewOptions& options);
 /// `herd run --view`, before anything starts: 0 when `port` is free, else 2 after one message.
 int check_run_viewer_port(int port);
 
-/// `herd run --view`: a live viewer on `domain`; 0, or the exit status after one message.
-int open_run_viewer(int domain, int port, const std::string& keys, const std::string& transport,
-                    std::unique_ptr<view::Viewer>& out);
+/// `herd run --view`: a live viewer on `domain` that discovers as `node` says (keys, transport,
+/// hub or discovery server); 0, or the exit status after one message.
+int open_run_viewer(int domain, int port, const dds::NodeOptions& node, std::unique_ptr<view::Viewer>& out);
 
 /// After the run: the viewer stays (the page turns to the replay) until SIGINT or SIGTERM.
 void keep_viewer_open(const view::Viewer& viewer);

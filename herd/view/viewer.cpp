@@ -14,6 +14,8 @@ Viewer::Viewer(const ViewerOptions& o) {
     dds::NodeOptions node;
     node.keys = o.keys;
     node.transport = o.transport;
+    node.hub = o.hub;
+    node.discovery_server = o.discovery_server;
     live_ = std::make_unique<LiveFeed>(o.domain, node);
   } else {
     load_run_dir(o.run_dir);  // every problem now, as one message, rather than in the page later

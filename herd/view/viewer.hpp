@@ -16,6 +16,8 @@ struct ViewerOptions {
   std::string web_dir;    ///< the page's files (share/herd/web beside the binaries)
   std::string keys;       ///< a secure run's keystore: the live feed joins as the `monitor`
   std::string transport = "udp";  ///< live: the run's transport (udp or shm), which the feed must share
+  std::string hub;               ///< live: the run's hub (dds::NodeOptions::hub), empty without one
+  std::string discovery_server;  ///< live: the run's discovery server, empty without one
 };
 
 class Viewer {

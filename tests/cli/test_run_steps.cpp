@@ -58,6 +58,12 @@ TEST(ChooseDiscovery, AutoBySizeExceptSecureOrSharedMemory) {
   EXPECT_EQ(choose_discovery("auto", 40, false, true, false).value, "simple");
   EXPECT_EQ(choose_discovery("auto", 4, false, false, true).value, "external");
   EXPECT_EQ(choose_discovery("server", 4, false, false, false).value, "server");
+  EXPECT_EQ(choose_discovery("auto", 64, false, false, false).value, "star");
+  EXPECT_EQ(choose_discovery("auto", 100, false, false, false).value, "star");
+  EXPECT_EQ(choose_discovery("auto", 63, false, false, false).value, "server");
+  EXPECT_EQ(choose_discovery("auto", 100, true, false, false).value, "simple");
+  EXPECT_EQ(choose_discovery("auto", 100, false, false, true).value, "external");
+  EXPECT_EQ(choose_discovery("star", 4, false, false, false).value, "star");
 }
 
 TEST(ChildEnvironment, SetsReplacesAndRemovesOnlyWhatItIsTold) {

@@ -1,7 +1,8 @@
 // Node, Writer and Reader (common/dds node.hpp) over real Fast DDS in one process: callbacks in
 // place before a reader exists, no participant left behind by a failed constructor, refused
-// writes counted apart from sent ones. Domains 170-172.
+// writes counted apart from sent ones, the unicast star. Domains 170-172, 183.
 #include "herd/dds/node.hpp"
+#include "herd/dds/discovery_server.hpp"
 #include "herd/dds/topics.hpp"
 
 #include "herdPubSubTypes.h"
@@ -43,6 +44,37 @@ TEST_F(NodeTest, AMatchCallbackGivenToReaderSeesTheMatchMadeAsTheReaderIsCreated
         if (change > 0) ++matches;
       });
   EXPECT_TRUE(eventually([&] { return matches.load() >= 1; })) << "the reader's first match went unseen";
+}
+
+// The star: a participant told the hub's address finds the hub's participant by unicast; one
+// that announces itself by multicast finds nothing, since the hub opens no multicast socket.
+TEST_F(NodeTest, UnderTheStarTheHubIsFoundThroughItsAddressAndNotByMulticast) {
+  NodeOptions hub_options;
+  hub_options.hub = "127.0.0.1:" + std::to_string(free_udp_port("127.0.0.1"));
+  hub_options.is_hub = true;
+  Node hub(183, "herd-test-hub", hub_options);
+  auto& hub_writer = hub.writer<msg::ClockPubSubType>(kClockTopic, kClockWriter);
+  NodeOptions spoke_options;
+  spoke_options.hub = hub_options.hub;
+  Node spoke(183, "herd-test-spoke", spoke_options);
+  auto& spoke_reader =
+      spoke.reader<msg::ClockPubSubType>(kClockTopic, kClockReader, [](msg::Clock&, const fdds::SampleInfo&) {});
+  EXPECT_TRUE(spoke_reader.matched().wait_for(1, 5s)) << "the spoke never matched the hub";
+  Node multicast(183, "herd-test-multicast");
+  auto& multicast_reader =
+      multicast.reader<msg::ClockPubSubType>(kClockTopic, kClockReader, [](msg::Clock&, const fdds::SampleInfo&) {});
+  std::this_thread::sleep_for(2s);  // several announcement periods
+  EXPECT_EQ(multicast_reader.matched().current(), 0) << "a multicast participant found the hub";
+  EXPECT_EQ(hub_writer.matched().current(), 1) << "the hub's writer should see the spoke alone";
+}
+
+TEST_F(NodeTest, AHubThatIsNotAddressAndPortIsRefused) {
+  for (const char* bad : {"127.0.0.1", "127.0.0.1:", "127.0.0.1:0", "127.0.0.1:70000", "localhost:7410", ":7410"}) {
+    NodeOptions options;
+    options.hub = bad;
+    EXPECT_THROW(Node(183, "herd-test-bad-hub", options), DdsError) << bad;
+  }
+  EXPECT_EQ(udp_locator("10.0.0.5:7900", "hub").port, 7900u);
 }
 
 // The QoS set is checked after the participant exists: the failure must delete it.

@@ -29,7 +29,7 @@ gtest_discover_tests(herd_integration_tests DISCOVERY_TIMEOUT 30 PROPERTIES TIME
 # Size: 36 sheep through real processes (`ctest -L scale` runs them alone). Each takes the machine.
 add_executable(herd_scale_tests test_scale.cpp)
 target_link_libraries(herd_scale_tests PRIVATE herd_test_harness herd_dds GTest::gtest_main)
-add_dependencies(herd_scale_tests herd herd-world herd-sheep herd-sheepdog)
+add_dependencies(herd_scale_tests herd herd-world herd-sheep herd-sheepdog herd-static-endpoints)
 gtest_discover_tests(herd_scale_tests DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 900 LABELS scale RUN_SERIAL TRUE)
 
 # herd sweep end to end (4 runs of open_field, then a bad spec and a stopped sweep).

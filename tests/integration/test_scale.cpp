@@ -1,6 +1,7 @@
 // Size (ctest label `scale`): a generated 36-sheep formation through real processes reaches its
-// goal with nothing lost or missed, and a killed sheep is named within 2 s: among 64 by the world
-// alone (through DDS), among 36 by herd run's supervisor; 16 sheep keep the reliable set under loss.
+// goal with nothing lost or missed, 100 sheep start and run 5 s with nothing lost, and a killed
+// sheep is named within 2 s: among 64 by the world alone (through DDS, with a discovery server and
+// with the unicast star), among 36 by herd run's supervisor; 16 sheep keep the reliable set under loss.
 #include "harness.hpp"
 
 #include "herd/dds/discovery_server.hpp"
@@ -25,6 +26,17 @@ std::string generated(const std::string& dir, int sheep) {
   return file;
 }
 
+/// The generated formation with max_time cut to `seconds`.
+std::string generated_short(const std::string& dir, int sheep, int seconds) {
+  std::string text = read_file(generated(dir, sheep));
+  const std::string full = "max_time: 120";
+  const auto at = text.find(full);
+  EXPECT_NE(at, std::string::npos) << "herd generate no longer writes '" << full << "'";
+  if (at != std::string::npos) text.replace(at, full.size(), "max_time: " + std::to_string(seconds));
+  write_file(dir + "/short.yaml", text);
+  return dir + "/short.yaml";
+}
+
 int count(const std::string& text, const std::string& what) {
   int n = 0;
   for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
@@ -41,6 +53,23 @@ TEST(Scale, ThirtySixSheepReachTheGoalWithNothingLostOrMissed) {
   EXPECT_EQ(s["commands_missed"].get<int>(), 0);
   EXPECT_EQ(s["processes"].size(), 39u);  // 36 sheep, the sheepdog, the world and herd itself
   EXPECT_EQ(s["discovery"].get<std::string>().rfind("server", 0), 0u) << "36 sheep should get a discovery server";
+  const std::string events = read_file(dir + "/run/events.log");
+  EXPECT_EQ(count(events, "agent lost"), 0) << events;
+}
+
+// 100 sheep start (herd run's default discovery at that size, the unicast star around the world)
+// and tick for 5 s of simulated time with no agent lost and no command missed.
+TEST(Scale, AHundredSheepStartAndRunFiveSecondsWithNothingLost) {
+  const std::string dir = fresh_dir("scale100");
+  const Result r = run({bin("herd"), "run", generated_short(dir, 100, 5), "--out", dir + "/run", "--domain", "181",
+                        "--no-plot", "--startup-timeout", "60"},
+                       600);
+  EXPECT_EQ(r.exit_code, 1) << r.output;  // max_time reached
+  const auto s = read_json(dir + "/run/summary.json");
+  EXPECT_EQ(s["discovery"].get<std::string>().rfind("star", 0), 0u) << "100 sheep should discover as a star";
+  EXPECT_GE(s["sim_time_s"].get<double>(), 5.0 - 1e-6) << s.dump();
+  EXPECT_EQ(s["commands_missed"].get<int>(), 0);
+  EXPECT_EQ(s["processes"].size(), 103u);  // 100 sheep, the sheepdog, the world and herd itself
   const std::string events = read_file(dir + "/run/events.log");
   EXPECT_EQ(count(events, "agent lost"), 0) << events;
 }
@@ -78,26 +107,36 @@ double seconds_until(const std::string& file, const std::string& text, Clock::ti
   return -1;
 }
 
-// The world with no supervisor beside it: it learns of the death from DDS alone, when the dead
-// participant's lease runs out at the discovery server.
-TEST(Scale, AKilledSheepAmongSixtyFourIsNamedByTheWorldWithinTwoSeconds) {
-  const std::string dir = fresh_dir("scale64_kill_world");
-  const std::string d = "65";
+/// The processes of a run of 64 sheep started by hand on `domain`, discovering as `extra` says.
+struct HandRun {
+  pid_t world = -1;
+  std::vector<pid_t> agents;  ///< the sheepdog, then sheep 1..64
+};
+
+HandRun start_by_hand(const std::string& dir, const std::string& d, const std::vector<std::string>& extra) {
   const std::string scenario = generated(dir, 64);
-  dds::DiscoveryServer server(65);
-  setenv("ROS_DISCOVERY_SERVER", server.locator().c_str(), 1);
-  const pid_t world = spawn({bin("herd-world"), "--scenario", scenario, "--out", dir + "/run", "--mode", "realtime",
-                             "--domain", d, "--qos", "reliable_large"},
-                            dir + "/world.log");
-  std::vector<pid_t> agents{spawn({bin("herd-sheepdog"), "--domain", d, "--qos", "reliable_large"}, dir + "/sheepdog.log")};
+  auto with = [&](std::vector<std::string> argv) {
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    return argv;
+  };
+  HandRun h;
+  h.world = spawn(with({bin("herd-world"), "--scenario", scenario, "--out", dir + "/run", "--mode", "realtime",
+                        "--domain", d, "--qos", "reliable_large"}),
+                  dir + "/world.log");
+  h.agents.push_back(spawn(with({bin("herd-sheepdog"), "--domain", d, "--qos", "reliable_large"}), dir + "/sheepdog.log"));
   for (int id = 1; id <= 64; ++id)
-    agents.push_back(spawn({bin("herd-sheep"), "--id", std::to_string(id), "--domain", d, "--qos", "reliable_large"},
-                           dir + "/sheep-" + std::to_string(id) + ".log"));
-  unsetenv("ROS_DISCOVERY_SERVER");
+    h.agents.push_back(spawn(with({bin("herd-sheep"), "--id", std::to_string(id), "--domain", d, "--qos",
+                                   "reliable_large"}),
+                             dir + "/sheep-" + std::to_string(id) + ".log"));
+  return h;
+}
+
+/// Kills sheep 7 once all are present: the world names it, and it alone, within 2 s.
+void expect_killed_sheep_named(const std::string& dir, const std::string& d, HandRun& h) {
   const std::string events = dir + "/run/events.log";
   ASSERT_TRUE(wait_for_text(events, "all agents present", 60)) << read_file(dir + "/world.log");
   std::this_thread::sleep_for(std::chrono::seconds(2));
-  const pid_t victim = agents[7];  // sheep 7
+  const pid_t victim = h.agents[7];  // sheep 7
   const auto killed = Clock::now();
   kill(victim, SIGKILL);
   const double noticed = seconds_until(events, "agent lost: sheep-7", killed);
@@ -105,10 +144,40 @@ TEST(Scale, AKilledSheepAmongSixtyFourIsNamedByTheWorldWithinTwoSeconds) {
   EXPECT_LE(noticed, 2.0) << read_file(events);
   const std::string text = read_file(events);
   EXPECT_EQ(count(text, "agent lost"), 1) << "only the killed sheep is lost:\n" << text;
-  kill(world, SIGTERM);
-  EXPECT_EQ(wait_for(world, 20), 3);
-  for (pid_t p : agents) wait_for(p, 20);
+}
+
+void stop_by_hand(const std::string& d, HandRun& h) {
+  kill(h.world, SIGTERM);
+  EXPECT_EQ(wait_for(h.world, 20), 3);
+  for (pid_t p : h.agents) wait_for(p, 20);
   EXPECT_TRUE(find_processes({"herd-sheep", d}).empty());
+}
+
+// The world with no supervisor beside it: it learns of the death from DDS alone, when the dead
+// participant's lease runs out at the discovery server.
+TEST(Scale, AKilledSheepAmongSixtyFourIsNamedByTheWorldWithinTwoSeconds) {
+  const std::string dir = fresh_dir("scale64_kill_world");
+  const std::string d = "65";
+  dds::DiscoveryServer server(65);
+  setenv("ROS_DISCOVERY_SERVER", server.locator().c_str(), 1);
+  HandRun h = start_by_hand(dir, d, {});
+  unsetenv("ROS_DISCOVERY_SERVER");
+  expect_killed_sheep_named(dir, d, h);
+  stop_by_hand(d, h);
+}
+
+// The same under the unicast star with static endpoints (herd run's discovery from 64 sheep): the
+// dead participant's lease runs out at the world itself, the hub.
+TEST(Scale, AKilledSheepAmongSixtyFourIsNamedByTheWorldWithinTwoSecondsUnderTheStar) {
+  const std::string dir = fresh_dir("scale64_kill_star");
+  const std::string d = "182";
+  const std::string hub = "127.0.0.1:" + std::to_string(dds::free_udp_port("127.0.0.1"));
+  const std::string endpoints = dir + "/static_endpoints.xml";
+  const Result r = run({bin("herd-static-endpoints"), "--sheep", "64", "--qos", "reliable_large", "--out", endpoints}, 60);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  HandRun h = start_by_hand(dir, d, {"--hub", hub, "--discovery", "static", "--static-endpoints", endpoints});
+  expect_killed_sheep_named(dir, d, h);
+  stop_by_hand(d, h);
 }
 
 TEST(Scale, AKilledSheepAmongThirtySixIsNamedByHerdRunWithinTwoSeconds) {

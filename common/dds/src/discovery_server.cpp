@@ -19,8 +19,8 @@ namespace herd::dds {
 
 namespace {
 using eprosima::fastrtps::types::ReturnCode_t;
+}  // namespace
 
-/// A UDP port nobody holds on `address` now (the kernel's choice for port 0).
 int free_udp_port(const std::string& address) {
   const int fd = socket(AF_INET, SOCK_DGRAM, 0);
   if (fd < 0) throw DdsError(std::string("cannot open a UDP socket: ") + std::strerror(errno));
@@ -39,7 +39,6 @@ int free_udp_port(const std::string& address) {
   if (!ok) throw DdsError("cannot bind a UDP port on " + address + ": " + std::strerror(error));
   return ntohs(a.sin_port);
 }
-}  // namespace
 
 DiscoveryServer::DiscoveryServer(int domain, const std::string& address, int port) {
   load_profiles();

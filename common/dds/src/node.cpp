@@ -7,7 +7,9 @@
 #include "herd/dds/security.hpp"
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
 #include <fastdds/statistics/dds/domain/DomainParticipant.hpp>
 #include <fastdds/statistics/topic_names.hpp>
 
@@ -139,7 +141,66 @@ void use_static_endpoints(fdds::DomainParticipantQos& qos, const NodeOptions& op
   qos.properties().properties().emplace_back("dds.discovery.static_edp.exchange_format", "v1_Reduced");
 }
 
+/// Participant discovery as a unicast star: no multicast locator at all (an explicit unicast
+/// metatraffic locator keeps Fast DDS from adding its default multicast one). The hub listens at
+/// its locator; every other participant listens on a port of its own on every interface and
+/// sends its announcements to the hub alone, so participant discovery grows with N, not N^2.
+void use_star(fdds::DomainParticipantQos& qos, const NodeOptions& options) {
+  using eprosima::fastrtps::rtps::IPLocator;
+  const auto hub = udp_locator(options.hub, "the hub (--hub)");
+  auto& b = qos.wire_protocol().builtin;
+  b.metatrafficMulticastLocatorList.clear();
+  b.metatrafficUnicastLocatorList.clear();
+  b.initialPeersList.clear();
+  if (options.is_hub) {
+    b.metatrafficUnicastLocatorList.push_back(hub);
+    return;
+  }
+  eprosima::fastrtps::rtps::Locator_t own;  // any address, port 0: Fast DDS's port for this participant
+  own.kind = LOCATOR_KIND_UDPv4;
+  IPLocator::setIPv4(own, "0.0.0.0");
+  b.metatrafficUnicastLocatorList.push_back(own);
+  b.initialPeersList.push_back(hub);
+}
+
+/// A client of the server at options.discovery_server, set here rather than by
+/// ROS_DISCOVERY_SERVER in the environment (which Fast DDS reads for every SIMPLE participant).
+void use_discovery_server(fdds::DomainParticipantQos& qos, const NodeOptions& options) {
+  auto& d = qos.wire_protocol().builtin.discovery_config;
+  d.m_DiscoveryServers.clear();
+  if (!eprosima::fastdds::rtps::load_environment_server_info(options.discovery_server, d.m_DiscoveryServers) ||
+      d.m_DiscoveryServers.empty())
+    throw DdsError("discovery server '" + options.discovery_server + "' is not ADDRESS:PORT");
+  d.discoveryProtocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT;
+}
+
+/// Discovery beyond the profile: static endpoints, the star, a server. Throws DdsError.
+void use_discovery(fdds::DomainParticipantQos& qos, const NodeOptions& options) {
+  if (options.discovery == kDiscoveryStatic) use_static_endpoints(qos, options);
+  else if (options.discovery != kDiscoverySimple)
+    throw DdsError("discovery '" + options.discovery + "' is neither " + kDiscoverySimple + " nor " + kDiscoveryStatic);
+  if (!options.hub.empty() && !options.discovery_server.empty())
+    throw DdsError("a participant discovers through a hub or through a discovery server, not both");
+  if (!options.hub.empty()) use_star(qos, options);
+  if (!options.discovery_server.empty()) use_discovery_server(qos, options);
+}
+
 }  // namespace
+
+eprosima::fastrtps::rtps::Locator_t udp_locator(const std::string& address_port, const std::string& what) {
+  using eprosima::fastrtps::rtps::IPLocator;
+  const auto colon = address_port.rfind(':');
+  eprosima::fastrtps::rtps::Locator_t l;
+  l.kind = LOCATOR_KIND_UDPv4;
+  const std::string port = colon == std::string::npos ? "" : address_port.substr(colon + 1);
+  char* end = nullptr;
+  const long p = port.empty() ? 0 : std::strtol(port.c_str(), &end, 10);
+  if (port.empty() || *end != '\0' || p < 1 || p > 65535 ||
+      !IPLocator::setIPv4(l, address_port.substr(0, colon)))
+    throw DdsError(what + ": '" + address_port + "' is not IPV4-ADDRESS:PORT (e.g. 127.0.0.1:7410)");
+  l.port = static_cast<std::uint32_t>(p);
+  return l;
+}
 
 std::string Node::process_of(const std::string& participant_name) {
   const std::string prefix = "herd-";
@@ -157,9 +218,7 @@ Node::Node(int domain, const std::string& name, const NodeOptions& options) : op
   if (factory->get_participant_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
     throw DdsError("profile '" + profile + "' is missing from " + profiles_file());
   qos.name(name);
-  if (options_.discovery == kDiscoveryStatic) use_static_endpoints(qos, options_);
-  else if (options_.discovery != kDiscoverySimple)
-    throw DdsError("discovery '" + options_.discovery + "' is neither " + kDiscoverySimple + " nor " + kDiscoveryStatic);
+  use_discovery(qos, options_);
   if (!options_.keys.empty()) add_security(qos, identity_files(options_.keys, options_.process));
   if (options_.faults) {
     auto peers = std::make_shared<PeerRegistry>();

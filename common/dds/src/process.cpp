@@ -44,6 +44,10 @@ void add_common_options(CLI::App& app, CommonOptions& options) {
       ->check(CLI::IsMember({dds::kDiscoverySimple, dds::kDiscoveryStatic}));
   app.add_option("--static-endpoints", options.static_endpoints,
                  "the run's static endpoint file (herd-static-endpoints writes it; also: $HERD_STATIC_ENDPOINTS)");
+  app.add_option("--hub", options.hub,
+                 "ADDRESS:PORT where the world's participant listens: participants are found as a unicast star "
+                 "around it, multicast off; the world listens there, every other process announces itself "
+                 "there only (herd run passes it from 64 sheep; also: $HERD_HUB)");
 }
 
 dds::NodeOptions resolve_node_options(const CommonOptions& options, const std::string& process,
@@ -69,6 +73,8 @@ dds::NodeOptions resolve_node_options(const CommonOptions& options, const std::s
     throw std::invalid_argument("HERD_DISCOVERY: '" + n.discovery + "' is neither simple nor static");
   const char* endpoints = std::getenv("HERD_STATIC_ENDPOINTS");
   n.static_endpoints = !options.static_endpoints.empty() ? options.static_endpoints : (endpoints ? endpoints : "");
+  const char* hub = std::getenv("HERD_HUB");
+  n.hub = !options.hub.empty() ? options.hub : (hub ? hub : "");
   return n;
 }
 

@@ -8,6 +8,9 @@
 
 namespace herd::dds {
 
+/// A UDP port nobody holds on `address` now (the kernel's choice for port 0). Throws DdsError.
+int free_udp_port(const std::string& address);
+
 class DiscoveryServer {
  public:
   /// Starts the server (profile kDiscoveryServerProfile) listening on `address`:`port`; port 0

@@ -14,6 +14,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/rtps/common/Locator.h>
 
 #include <atomic>
 #include <chrono>
@@ -154,7 +155,18 @@ struct NodeOptions {
   /// traffic. Every endpoint then takes its user id from the topic table (topics.hpp).
   std::string discovery = kDiscoverySimple;
   std::string static_endpoints;  ///< the static endpoint file (kDiscoveryStatic only)
+  /// "ADDRESS:PORT" of the run's hub (the world's participant): participant discovery as a
+  /// unicast star, multicast off. Every other participant announces itself to the hub only and
+  /// learns of no other; the hub answers each one it hears. Empty: multicast announcements.
+  std::string hub;
+  bool is_hub = false;  ///< this participant is the hub: it listens at `hub` (the world)
+  /// "ADDRESS:PORT" of a discovery server whose client this participant is: what Fast DDS's
+  /// ROS_DISCOVERY_SERVER does, without touching the process's environment. Empty: none.
+  std::string discovery_server;
 };
+
+/// "127.0.0.1:7410" as a UDPv4 locator. Throws DdsError naming `what` for anything else.
+eprosima::fastrtps::rtps::Locator_t udp_locator(const std::string& address_port, const std::string& what);
 
 /// A participant on one domain. Owns every writer and reader it makes; they live as long as it.
 class Node {

@@ -14,7 +14,7 @@
 namespace herd {
 
 /// Options every DDS process takes: --domain, --log-level, --qos, --transport, --faults, --keys,
-/// --run-id, --discovery, --static-endpoints.
+/// --run-id, --discovery, --static-endpoints, --hub.
 struct CommonOptions {
   std::optional<int> domain;
   std::string log_level = "info";
@@ -25,6 +25,7 @@ struct CommonOptions {
   std::string run_id;  ///< the run to serve (`herd run` passes it); empty: the first one announced
   std::string discovery;         ///< "simple" or "static"; empty: $HERD_DISCOVERY, else simple
   std::string static_endpoints;  ///< static endpoint file; empty: $HERD_STATIC_ENDPOINTS
+  std::string hub;  ///< "ADDRESS:PORT" of the world's participant (NodeOptions::hub); empty: $HERD_HUB
 };
 
 void add_common_options(CLI::App& app, CommonOptions& options);
