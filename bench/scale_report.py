@@ -60,6 +60,8 @@ def starts_for(out, n):
         "startup_max_s": max(startups) if startups else None,
         "lost_in_all_tries": sum(x for x in lost if x is not None),
         "real_time_factor_p50": percentile([s["real_time_factor"] for _, s in ok], 0.5),
+        # Fast DDS 2.9.1's lease check of a participant that is being removed (PDP.cpp assertion)
+        "aborted_after_start": sum(1 for _, s in ok if "signal 6" in str(s.get("failure", ""))),
     }
 
 
@@ -107,12 +109,13 @@ def main():
             r["discovery"].split(" (")[0]))
 
     print()
-    print("| sheep | started / tries | startup p50 / max s | lost (all tries) | real-time factor p50 |")
-    print("|---:|---:|---:|---:|---:|")
+    print("| sheep | started / tries | startup p50 / max s | lost (all tries) | real-time factor p50 | "
+          "world aborted after the start |")
+    print("|---:|---:|---:|---:|---:|---:|")
     for r in rows:
-        print("| %d | %d / %d | %s / %s | %d | %s |" % (
+        print("| %d | %d / %d | %s / %s | %d | %s | %d |" % (
             r["sheep"], r["started"], r["tries"], fmt(r["startup_p50_s"]), fmt(r["startup_max_s"]),
-            r["lost_in_all_tries"], fmt(r["real_time_factor_p50"])))
+            r["lost_in_all_tries"], fmt(r["real_time_factor_p50"]), r["aborted_after_start"]))
 
     by_n = {r["sheep"]: r for r in rows}
     targets = []

@@ -10,3 +10,7 @@ target_compile_definitions(herd_dds_tests PRIVATE
   HERD_PROFILES_FILE="${CMAKE_BINARY_DIR}/share/herd/herd_profiles.xml"
   HERD_TEST_RUNS="${CMAKE_BINARY_DIR}/test-runs/dds")
 gtest_discover_tests(herd_dds_tests TEST_PREFIX "dds." DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120 LABELS dds)
+# The static endpoint file against what the processes open: also in the `scale` label, since the
+# star of large runs matches every endpoint from that file.
+gtest_discover_tests(herd_dds_tests TEST_PREFIX "scale." TEST_FILTER "StaticEndpoints.*:-*ParticipantsMatch*"
+                     DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120 LABELS scale)
