@@ -26,13 +26,16 @@ std::string generated(const std::string& dir, int sheep) {
   return file;
 }
 
-/// The generated formation with max_time cut to `seconds`.
+/// The generated formation with max_time cut to `seconds` (herd generate's own depends on the size).
 std::string generated_short(const std::string& dir, int sheep, int seconds) {
   std::string text = read_file(generated(dir, sheep));
-  const std::string full = "max_time: 120";
-  const auto at = text.find(full);
-  EXPECT_NE(at, std::string::npos) << "herd generate no longer writes '" << full << "'";
-  if (at != std::string::npos) text.replace(at, full.size(), "max_time: " + std::to_string(seconds));
+  const std::string key = "max_time: ";
+  const auto at = text.find(key);
+  EXPECT_NE(at, std::string::npos) << "herd generate no longer writes '" << key << "'";
+  if (at != std::string::npos) {
+    const auto end = text.find_first_not_of("0123456789.", at + key.size());
+    text.replace(at + key.size(), end - at - key.size(), std::to_string(seconds));
+  }
   write_file(dir + "/short.yaml", text);
   return dir + "/short.yaml";
 }
