@@ -33,6 +33,16 @@ if(HERD_WITH_DDS)
   add_subdirectory(bench)
 endif()
 
+# The Python SDK (python/): on by default when Debian's pybind11-dev is there.
+# Debian's interpreter, not the first python3 on PATH: the module must match the libpython that
+# pybind11-dev and python3-dev were built for.
+set(PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "the Python interpreter the herd module is built for")
+find_package(pybind11 2.10 CONFIG QUIET)
+option(HERD_WITH_PYTHON "Build the herd Python module into build/python (needs pybind11-dev, python3-dev)" ${pybind11_FOUND})
+if(HERD_WITH_PYTHON AND HERD_WITH_DDS)
+  add_subdirectory(python)
+endif()
+
 option(HERD_WITH_TESTS "Build the tests (off: the binaries only, as scripts/demo.sh and the container image build them)" ON)
 if(HERD_WITH_TESTS)
   find_package(GTest REQUIRED)  # only the tests need it: demo.sh's install set has no libgtest-dev

@@ -21,6 +21,9 @@ run_packages=(
   libeigen3-dev libspdlog-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libssl-dev libcpp-httplib-dev
   python3-matplotlib
+  # the Python SDK (python/, built with /usr/bin/python3): pybind11 and the headers of
+  # Debian's Python; numpy is optional for an agent
+  pybind11-dev python3-dev python3-numpy
 )
 test_packages=(
   libgtest-dev libgmock-dev
@@ -28,8 +31,9 @@ test_packages=(
   # and the compose test (docker-compose validates a file without an engine)
   iproute2 nftables python3-yaml docker-compose
   # a second DDS vendor for the interop tests (tests/interop): Cyclone DDS, its idlc (in -tools,
-  # only a Recommends of -dev) and cJSON for the client's JSON lines
-  cyclonedds-dev cyclonedds-tools libcjson-dev
+  # only a Recommends of -dev), cJSON for the client's JSON lines, and libyaml for the C sheep
+  # that reads the scenario text
+  cyclonedds-dev cyclonedds-tools libcjson-dev libyaml-dev
   # the browser tests: Debian's Chromium, driven by playwright-core from npm (no browser is ever
   # downloaded)
   chromium curl

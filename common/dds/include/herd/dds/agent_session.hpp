@@ -51,6 +51,10 @@ class AgentSession {
   /// a stop signal (0), or the world vanishes (3). Returns the exit status.
   int serve();
 
+  /// Makes serve() return soon, as if the world had ended the run: for a law that failed (the
+  /// Python SDK's callback raised) and whose process must leave instead of answering on.
+  void leave() { ended_ = true; }
+
   Node& node() { return node_; }
   const std::string& run_id() const { return run_id_; }
   const std::string& name() const { return name_; }
