@@ -85,7 +85,7 @@ class Agent {
     return session_->run_id();
   }
   void answer(const msg::Observation& o, msg::Command& cmd);
-  void fail(const std::string& message);
+  void fail(std::uint64_t tick, const std::string& message);
 
   std::unique_ptr<dds::AgentSession> session_;
   std::shared_ptr<const Scenario> scenario_;
@@ -94,15 +94,14 @@ class Agent {
   std::atomic<bool> failed_{false};
 };
 
-void Agent::fail(const std::string& message) {
-  spdlog::error("tick law failed, leaving the run: {}", message);
+void Agent::fail(std::uint64_t tick, const std::string& message) {
+  spdlog::error("the law failed at tick {}, leaving the run (exit 3): {}", tick, message.substr(0, message.find('\n')));
   failed_ = true;
   session_->leave();
 }
 
 void Agent::answer(const msg::Observation& o, msg::Command& cmd) {
-  cmd.velocity(msg::Vec2{});  // what goes out, if anything does, once the law has failed
-  if (failed_) return;
+  if (failed_) return;  // the session sends nothing once it has left
   pb::gil_scoped_acquire gil;
   try {
     fill_command(law_(make_observation(o)), id_, cmd);
@@ -110,9 +109,9 @@ void Agent::answer(const msg::Observation& o, msg::Command& cmd) {
     const std::string what = e.what();
     e.restore();
     PyErr_Print();  // the traceback, on stderr
-    fail(what);
+    fail(o.tick(), what);
   } catch (const std::exception& e) {
-    fail(e.what());
+    fail(o.tick(), e.what());
   }
 }
 

@@ -32,6 +32,7 @@ add_subdirectory(docs)  # docs/ against the code (label docs)
 if(HERD_WITH_DDS)
   add_subdirectory(integration)
   add_subdirectory(interop)   # a second DDS vendor (Cyclone DDS) on herd's topics; skipped without it
+  add_subdirectory(python)    # the Python SDK (examples/python) in real runs; skipped without the module
   add_subdirectory(security)
   add_subdirectory(dds)      # the DDS glue in one process: nodes, writers, keystore, static endpoints
   add_subdirectory(browser)  # herd view in Chromium, herd export read back (label browser, view)

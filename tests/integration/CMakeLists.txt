@@ -1,6 +1,6 @@
 # Integration tests: real processes over real Fast DDS. Each test uses its own DDS domain.
 # The harness (starting the real binaries) and the sensing check are shared with tests/interop.
-add_library(herd_test_harness STATIC harness.cpp sensing_check.cpp)
+add_library(herd_test_harness STATIC harness.cpp sensing_check.cpp external_run.cpp)
 target_include_directories(herd_test_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(herd_test_harness PUBLIC nlohmann_json::nlohmann_json GTest::gtest)
 target_compile_definitions(herd_test_harness PRIVATE

@@ -25,6 +25,7 @@ typedef struct {
   int domain, id;
   const char *run_id; /* NULL: the first run announced */
   double wait_s;
+  int best_effort; /* --qos best_effort: the per-tick topics best effort */
 } Options;
 
 typedef struct {
@@ -42,23 +43,36 @@ static long long steady_ns(void) {
   return (long long)ts.tv_sec * 1000000000LL + ts.tv_nsec;
 }
 
+/* herd-sheep's flags, as herd run --external prints them: this sheep speaks plain UDP without
+ * DDS Security or a fault plan, and says so for a flag it cannot honour. */
 static int parse_options(int argc, char **argv, Options *o) {
-  static const struct option longs[] = {{"domain", required_argument, 0, 'd'}, {"id", required_argument, 0, 'i'},
-                                        {"run-id", required_argument, 0, 'r'}, {"wait", required_argument, 0, 'w'},
-                                        {0, 0, 0, 0}};
+  static const struct option longs[] = {
+      {"domain", required_argument, 0, 'd'}, {"id", required_argument, 0, 'i'},   {"run-id", required_argument, 0, 'r'},
+      {"wait", required_argument, 0, 'w'},   {"qos", required_argument, 0, 'q'},  {"transport", required_argument, 0, 't'},
+      {"log-level", required_argument, 0, 'l'}, {"keys", required_argument, 0, 'k'}, {"faults", required_argument, 0, 'f'},
+      {"discovery", required_argument, 0, 's'}, {0, 0, 0, 0}};
   *o = (Options){.domain = -1, .id = -1, .wait_s = 60.0};
   int c, idx = 0;
-  char *end;
+  char *end = "";
   while ((c = getopt_long(argc, argv, "", longs, &idx)) != -1) {
     if (c == 'd') o->domain = (int)strtol(optarg, &end, 10);
     else if (c == 'i') o->id = (int)strtol(optarg, &end, 10);
     else if (c == 'w') o->wait_s = strtod(optarg, &end);
-    else if (c == 'r') o->run_id = optarg, end = "";
+    else if (c == 'r') o->run_id = optarg;
+    else if (c == 'l') continue;
+    else if (c == 'q' && (strcmp(optarg, "reliable") == 0 || strcmp(optarg, "best_effort") == 0))
+      o->best_effort = optarg[0] == 'b';
+    else if ((c == 't' && strcmp(optarg, "udp") == 0) || (c == 's' && strcmp(optarg, "simple") == 0)) continue;
+    else if (c == 'q' || c == 't' || c == 'k' || c == 'f' || c == 's')
+      return fprintf(stderr, "cyclone_sheep: --%s %s: not supported (reliable or best_effort QoS, udp, simple "
+                             "discovery, no DDS Security, no fault plan)\n", longs[idx].name, optarg), 0;
     else return 0;
     if (*end) return fprintf(stderr, "cyclone_sheep: --%s: '%s' is not a number\n", longs[idx].name, optarg), 0;
+    end = "";
   }
   if (optind < argc || o->domain < 0 || o->domain > 230 || o->id < 1 || !(o->wait_s > 0)) {
-    fprintf(stderr, "usage: cyclone_sheep --id N (>= 1) --domain D (0-230) [--run-id R] [--wait S]\n");
+    fprintf(stderr, "usage: cyclone_sheep --id N (>= 1) --domain D (0-230) [--run-id R] [--wait S] "
+                    "[--qos reliable|best_effort]\n");
     return 0;
   }
   return 1;
@@ -67,10 +81,10 @@ static int parse_options(int argc, char **argv, Options *o) {
 /* docs/protocol.md, "Topics": herd/scenario and herd/control are reliable, transient-local, keep
  * last 1; herd/hello reliable, volatile, keep last 32; the per-tick topics (QoS set reliable)
  * reliable, volatile, keep last 8. Plain CDR (XCDR1), the encoding of herd's final types. */
-static dds_qos_t *qos(int durable, int depth) {
+static dds_qos_t *qos(int durable, int depth, int best_effort) {
   static const dds_data_representation_id_t xcdr1[] = {DDS_DATA_REPRESENTATION_XCDR1};
   dds_qos_t *q = dds_create_qos();
-  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  dds_qset_reliability(q, best_effort ? DDS_RELIABILITY_BEST_EFFORT : DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
   dds_qset_durability(q, durable ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
   dds_qset_history(q, DDS_HISTORY_KEEP_LAST, depth);
   dds_qset_data_representation(q, 1, xcdr1);
@@ -78,10 +92,10 @@ static dds_qos_t *qos(int durable, int depth) {
 }
 
 static dds_entity_t endpoint(dds_entity_t pp, const dds_topic_descriptor_t *type, const char *name, int writer,
-                             int durable, int depth) {
+                             int durable, int depth, int best_effort) {
   const dds_entity_t topic = dds_create_topic(pp, type, name, NULL, NULL);
   if (topic < 0) return fprintf(stderr, "cyclone_sheep: topic %s: %s\n", name, dds_strretcode(topic)), topic;
-  dds_qos_t *q = qos(durable, depth);
+  dds_qos_t *q = qos(durable, depth, best_effort);
   const dds_entity_t e = writer ? dds_create_writer(pp, topic, q, NULL) : dds_create_reader(pp, topic, q, NULL);
   dds_delete_qos(q);
   if (e < 0) fprintf(stderr, "cyclone_sheep: %s on %s: %s\n", writer ? "writer" : "reader", name, dds_strretcode(e));
@@ -125,13 +139,13 @@ static int take_scenario(Sheep *s, const Options *o) {
 
 /* Joining, steps 2 and 3: our observation reader and command writer, and the hello writer, all
  * in the participant that read the scenario. */
-static int open_endpoints(Sheep *s, int id) {
+static int open_endpoints(Sheep *s, int id, int best_effort) {
   char obs[64], cmd[64];
   snprintf(obs, sizeof obs, "herd/obs/sheep_%d", id);
   snprintf(cmd, sizeof cmd, "herd/cmd/sheep_%d", id);
-  s->obs = endpoint(s->pp, &herd_msg_Observation_desc, obs, 0, 0, 8);
-  s->cmd = endpoint(s->pp, &herd_msg_Command_desc, cmd, 1, 0, 8);
-  s->hello = endpoint(s->pp, &herd_msg_Hello_desc, "herd/hello", 1, 0, 32);
+  s->obs = endpoint(s->pp, &herd_msg_Observation_desc, obs, 0, 0, 8, best_effort);
+  s->cmd = endpoint(s->pp, &herd_msg_Command_desc, cmd, 1, 0, 8, best_effort);
+  s->hello = endpoint(s->pp, &herd_msg_Hello_desc, "herd/hello", 1, 0, 32, 0);
   return s->obs > 0 && s->cmd > 0 && s->hello > 0;
 }
 
@@ -249,10 +263,10 @@ int main(int argc, char **argv) {
   memset(&s, 0, sizeof s);
   s.pp = dds_create_participant(o.domain, NULL, NULL);
   if (s.pp < 0) return fprintf(stderr, "cyclone_sheep: participant: %s\n", dds_strretcode(s.pp)), kExitRuntime;
-  s.scenario = endpoint(s.pp, &herd_msg_ScenarioAnnouncement_desc, "herd/scenario", 0, 1, 1);
-  s.control = endpoint(s.pp, &herd_msg_RunControl_desc, "herd/control", 0, 1, 1);
+  s.scenario = endpoint(s.pp, &herd_msg_ScenarioAnnouncement_desc, "herd/scenario", 0, 1, 1, 0);
+  s.control = endpoint(s.pp, &herd_msg_RunControl_desc, "herd/control", 0, 1, 1, 0);
   int status = s.scenario > 0 && s.control > 0 ? take_scenario(&s, &o) : kExitRuntime;
-  if (status == kExitOk) status = open_endpoints(&s, o.id) ? serve(&s) : kExitRuntime;
+  if (status == kExitOk) status = open_endpoints(&s, o.id, o.best_effort) ? serve(&s) : kExitRuntime;
   dds_delete(s.pp);
   return status;
 }

@@ -146,7 +146,7 @@ void AgentSession::start(Answer answer) {
 }
 
 void AgentSession::on_observation(const msg::Observation& obs) {
-  if (obs.run_id() != run_id_ || !hello_said_) return;
+  if (obs.run_id() != run_id_ || !hello_said_ || left_) return;
   const std::int64_t received = now_ns();
   if (!observed_.exchange(true)) arm_message_faults();
   command_.tick(obs.tick());
@@ -159,6 +159,7 @@ void AgentSession::on_observation(const msg::Observation& obs) {
   command_.world_sent_ns(obs.world_sent_ns());
   command_.agent_recv_ns(received);
   answer_(obs, command_);
+  if (left_) return;  // the law failed on this observation: no answer rather than a made-up one
   command_.agent_sent_ns(now_ns());
   // seq numbers the commands DDS took: a refused one leaves no gap that the world would count as
   // lost on the network; it is a missed deadline there, and counted and logged here.

@@ -61,9 +61,13 @@ class AgentSession {
   /// a stop signal (0), or the world vanishes (3). Returns the exit status.
   int serve();
 
-  /// Makes serve() return soon, as if the world had ended the run: for a law that failed (the
+  /// Stops answering (no command from now on, not even for an observation being answered) and
+  /// makes serve() return soon, as if the world had ended the run: for a law that failed (the
   /// Python SDK's callback raised) and whose process must leave instead of answering on.
-  void leave() { ended_ = true; }
+  void leave() {
+    left_ = true;
+    ended_ = true;
+  }
 
   Node& node() { return node_; }
   const std::string& run_id() const { return run_id_; }
@@ -100,6 +104,7 @@ class AgentSession {
   // that said hello for it (world/command_gate.hpp).
   std::atomic<bool> hello_said_{false};
   std::atomic<bool> ended_{false};
+  std::atomic<bool> left_{false};  // leave(): answer nothing more
   std::atomic<bool> rehello_{false};  // a new world matched: say hello again
   std::uint64_t seq_ = 0;
   std::uint64_t observations_received_ = 0;

@@ -1,0 +1,75 @@
+// The Python SDK in real runs: examples/python/sheep.py as sheep 4 (a follower) and as sheep 1
+// (a coleader) through herd run --external, against the all-herd run; a law that raises.
+#include "external_run.hpp"
+
+#include <gtest/gtest.h>
+
+namespace herd::test {
+namespace {
+
+const std::string kModuleDir = HERD_PYTHON_MODULE_DIR;  // empty: the module was not built
+
+#define SKIP_WITHOUT_MODULE() \
+  if (kModuleDir.empty()) GTEST_SKIP() << "the herd Python module was not built (pybind11-dev, python3-dev: scripts/install-deps.sh)"
+
+const std::string kScenario = source("scenarios/open_field.yaml");
+
+std::vector<std::string> python(const std::string& script) { return {HERD_PYTHON_EXE, source(script)}; }
+std::vector<std::string> python_path() { return {"PYTHONPATH=" + kModuleDir}; }
+
+class PythonAgents : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    if (kModuleDir.empty()) return;
+    all_herd_ = fresh_dir("python-all-herd");
+    const Result r = run_all_herd(kScenario, 155, all_herd_);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+  }
+  static std::string all_herd_;
+
+  /// sheep `id` as examples/python/sheep.py: the goal in the all-herd run's time, and the same
+  /// trajectory, since the Python law does the C++ law's arithmetic operation for operation.
+  static void expect_like_all_herd(int id, int domain) {
+    const std::string name = "sheep-" + std::to_string(id);
+    const ExternalRun r = run_external(kScenario, name, domain, python("examples/python/sheep.py"),
+                                       fresh_dir("python-" + name), python_path());
+    ASSERT_FALSE(r.command.empty()) << "herd run printed no command for " << name << ":\n" << r.herd.output;
+    ASSERT_EQ(r.herd.exit_code, 0) << r.herd.output << "\nagent:\n" << r.agent_log;
+    EXPECT_EQ(r.agent_exit, 0) << r.agent_log;
+    EXPECT_NE(r.agent_log.find("(Python law)"), std::string::npos) << r.agent_log;
+    const auto base = read_json(all_herd_ + "/summary.json"), ext = read_json(r.dir + "/summary.json");
+    EXPECT_TRUE(ext.at("reached_goal").get<bool>());
+    const double t0 = base.at("sim_time_s").get<double>(), t = ext.at("sim_time_s").get<double>();
+    EXPECT_NEAR(t, t0, 0.005 * t0);
+    EXPECT_EQ(read_file(r.dir + "/trajectory.csv"), read_file(all_herd_ + "/trajectory.csv"));
+    // Every tick answered by the Python agent, its round trips measured by the world.
+    EXPECT_EQ(answered_ticks(r.dir, name), ext.at("ticks").get<int>() + 1);
+  }
+};
+
+std::string PythonAgents::all_herd_;
+
+TEST_F(PythonAgents, FollowerSheep4InPythonReachesTheGoalLikeAllHerd) {
+  SKIP_WITHOUT_MODULE();
+  expect_like_all_herd(4, 156);
+}
+
+TEST_F(PythonAgents, ColeaderSheep1InPythonReachesTheGoalLikeAllHerd) {
+  SKIP_WITHOUT_MODULE();
+  expect_like_all_herd(1, 157);
+}
+
+TEST(PythonLaw, ALawThatRaisesEndsTheAgentWithExit3AndATraceback) {
+  SKIP_WITHOUT_MODULE();
+  const ExternalRun r = run_external(kScenario, "sheep-2", 158, python("tests/python/raising_law.py"),
+                                     fresh_dir("python-raising"), python_path());
+  ASSERT_FALSE(r.command.empty()) << r.herd.output;
+  EXPECT_EQ(r.agent_exit, 3) << r.agent_log;
+  EXPECT_NE(r.agent_log.find("ZeroDivisionError: this law fails at tick 30"), std::string::npos) << r.agent_log;
+  EXPECT_NE(r.agent_log.find("the law failed at tick 30"), std::string::npos) << r.agent_log;
+  // The numpy answers before it were commands like any other; none came after.
+  EXPECT_EQ(answered_ticks(r.dir, "sheep-2"), 30) << r.herd.output;
+}
+
+}  // namespace
+}  // namespace herd::test
