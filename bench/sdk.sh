@@ -73,16 +73,19 @@ external() {
   wait "$agent_pid" || true
 }
 
+PY_ROW=""
+ls "$BUILD"/python/herd/_herd*.so >/dev/null 2>&1 && PY_ROW=python ||
+  echo "sdk: no Python row: the herd Python module is not built in $BUILD/python (pybind11-dev, python3-dev)" >&2
 for k in $(seq 1 "$REPEAT"); do
   all_herd "all-herd.$k"
   external "cpp.$k" "$OUT/example/my-sheep"
-  # A Python row: the Python SDK adds `external "python.$k" <its sheep's command>` here, and
-  # "python" to the rows below.
+  # sheep 4 as examples/python/sheep.py, when the herd Python module is built
+  [ -z "$PY_ROW" ] || external "python.$k" PYTHONPATH="$BUILD/python" "$PYTHON" "$ROOT/examples/python/sheep.py"
 done
 
 echo "== an agent of your own: $(basename "$SCENARIO") lockstep, sheep 4 outside herd =="
 echo "load      $(cut -d' ' -f1-3 /proc/loadavg) (1/5/15 min; other work on the machine skews every run)"
-"$PYTHON" - "$OUT" "$REPEAT" all-herd cpp <<'PY'
+"$PYTHON" - "$OUT" "$REPEAT" all-herd cpp $PY_ROW <<'PY'
 import json, os, statistics, sys
 out, repeat, names = sys.argv[1], int(sys.argv[2]), sys.argv[3:]
 label = {"all-herd": "all-herd", "cpp": "sheep 4 in the C++ SDK", "python": "sheep 4 in Python"}
