@@ -34,6 +34,7 @@ if(HERD_WITH_DDS)
   add_subdirectory(integration)
   add_subdirectory(protocol)  # the world's responses to a misbehaving agent (herd-rogue-agent)
   add_subdirectory(interop)   # a second DDS vendor (Cyclone DDS) on herd's topics; skipped without it
+  add_subdirectory(python)    # the Python SDK (examples/python) in real runs; skipped without the module
   add_subdirectory(security)
   add_subdirectory(dds)      # the DDS glue in one process: nodes, writers, keystore, static endpoints
   add_subdirectory(browser)  # herd view in Chromium, herd export read back (label browser, view)

@@ -24,21 +24,37 @@ if(HERD_CYCLONE_MISSING STREQUAL "")
   set_target_properties(cyclone_tap PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON)
   target_link_libraries(cyclone_tap PRIVATE herd_cyclone_msgs CycloneDDS::ddsc cjson)
   set(HERD_CYCLONE_TAP $<TARGET_FILE:cyclone_tap>)
+  # cyclone_sheep: a sheep of another vendor, written from docs/protocol.md; it reads the
+  # scenario text with libyaml (Debian: libyaml-dev).
+  find_path(HERD_LIBYAML_INCLUDE yaml.h)
+  find_library(HERD_LIBYAML yaml)
+  if(HERD_LIBYAML AND HERD_LIBYAML_INCLUDE)
+    add_executable(cyclone_sheep cyclone_sheep.c cyclone_sheep_law.c cyclone_sheep_yaml.c)
+    set_target_properties(cyclone_sheep PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON)
+    target_include_directories(cyclone_sheep PRIVATE ${HERD_LIBYAML_INCLUDE})
+    target_link_libraries(cyclone_sheep PRIVATE herd_cyclone_msgs CycloneDDS::ddsc ${HERD_LIBYAML} m)
+    set(HERD_CYCLONE_SHEEP $<TARGET_FILE:cyclone_sheep>)
+  endif()
   message(STATUS "interop: Cyclone DDS ${CycloneDDS_VERSION} found, building cyclone_tap")
 else()
   set(HERD_CYCLONE_TAP "")
+  set(HERD_CYCLONE_SHEEP "")
   message(STATUS "interop: ${HERD_CYCLONE_MISSING}; the interop tests will skip")
 endif()
 
-add_executable(herd_interop_tests test_cyclone.cpp)
+add_executable(herd_interop_tests test_cyclone.cpp test_cyclone_sheep.cpp)
 target_link_libraries(herd_interop_tests PRIVATE herd_test_harness GTest::gtest_main)
 # topics.hpp spells the topic names; it is header-only and includes no DDS header.
 target_include_directories(herd_interop_tests PRIVATE ${PROJECT_SOURCE_DIR}/common/dds/include ${PROJECT_SOURCE_DIR}/common/include)
 target_compile_definitions(herd_interop_tests PRIVATE
   HERD_CYCLONE_TAP="${HERD_CYCLONE_TAP}"
+  HERD_CYCLONE_SHEEP="${HERD_CYCLONE_SHEEP}"
   HERD_CYCLONE_MISSING="${HERD_CYCLONE_MISSING}")
 add_dependencies(herd_interop_tests herd herd-world herd-sheep herd-sheepdog)
 if(TARGET cyclone_tap)
   add_dependencies(herd_interop_tests cyclone_tap)
+endif()
+if(TARGET cyclone_sheep)
+  add_dependencies(herd_interop_tests cyclone_sheep)
 endif()
 gtest_discover_tests(herd_interop_tests DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300 LABELS interop)
