@@ -21,6 +21,8 @@ add_library(herd_core STATIC
   src/fault_plan.cpp
   src/file_keys.cpp
   src/loss_model.cpp
+  src/sim_network.cpp
+  src/fault_schedule.cpp
   src/run_recorder.cpp
   src/run_files.cpp
   src/checkpoint.cpp
@@ -29,6 +31,7 @@ add_library(herd_core STATIC
   src/generator_cluttered.cpp
   src/file_io.cpp
   src/tick_engine.cpp
+  src/tick_engine_sim.cpp
   src/run_summary.cpp
   src/command_ledger.cpp
 )

@@ -99,6 +99,11 @@ LinkFault read_link(const Field& f, const std::vector<std::string>& processes) {
                                                   ": a message cannot arrive before it was sent), got " +
                                                   fmt(link.jitter_ms));
   }
+  if (auto v = f.optional("clock")) {
+    const std::string clock = v->text();
+    v->check(clock == "wall" || clock == "simulated", "expected wall or simulated, got '" + clock + "'");
+    link.clock = clock == "simulated" ? LinkClock::Simulated : LinkClock::Wall;
+  }
   return link;
 }
 
@@ -248,6 +253,7 @@ std::string to_yaml(const FaultPlan& plan) {
       }
       if (l.delay_ms != 0.0 || l.jitter_ms != 0.0) out << ", delay_ms: " << exact(l.delay_ms);
       if (l.jitter_ms != 0.0) out << ", jitter_ms: " << exact(l.jitter_ms);
+      if (l.clock == LinkClock::Simulated) out << ", clock: simulated";
       out << "}\n";
     }
   }

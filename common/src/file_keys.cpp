@@ -24,7 +24,7 @@ const std::vector<KeySection>& fault_key_sections() {
   static const std::vector<KeySection> sections{
       {"fault_file", "", {"faults"}},
       {"faults", "faults", {"seed", "links", "crashes", "partitions"}},
-      {"faults.links[]", "faults.links[]", {"from", "to", "loss", "delay_ms", "jitter_ms"}},
+      {"faults.links[]", "faults.links[]", {"from", "to", "loss", "delay_ms", "jitter_ms", "clock"}},
       {"loss.bernoulli", "faults.links[].loss", {"model", "p_loss"}},
       {"loss.gilbert_elliott", "faults.links[].loss", {"model", "p", "r", "loss_in_bad", "loss_in_good"}},
       {"faults.crashes[]", "faults.crashes[]", {"process", "at", "restart_after"}},

@@ -5,6 +5,7 @@
 #include "herd/strategy_registry.hpp"
 
 #include <cmath>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -41,26 +42,94 @@ LocalRunResult run_local(const Scenario& scenario, RunMetrics* metrics, const Ti
   return run_local(scenario, hooks);
 }
 
+namespace {
+
+// What an agent is shown, as the world would put it in an observation of this tick's state.
+struct Shown {
+  SheepObservation sheep;
+  std::vector<Vec2> flock;  // the sheepdog: every sheep
+  Vec2 self = Vec2::Zero(), c_F = Vec2::Zero();
+  double t = 0.0;
+};
+
+Shown shown(const WorldModel& world, int id) {
+  Shown s;
+  if (id != kSheepdogId) {
+    s.sheep = world.observe_sheep(id);
+    return s;
+  }
+  s.flock = sheep_positions(world);
+  s.self = world.position(kSheepdogId);
+  s.c_F = world.c_F();
+  s.t = world.t();
+  return s;
+}
+
+// Every agent of the run, in this process.
+struct Agents {
+  std::unique_ptr<SheepdogStrategy> dog;
+  std::vector<SheepController> sheep;
+  SheepdogStep last;  // the sheepdog's last step
+};
+
+// One tick through the network in simulated time: what is shown now sets off, each agent
+// answers the newest of what reached it, and the world applies the newest answer that came back.
+void simulated_tick(TickEngine& engine, Agents& agents, std::vector<DelayLine<Shown>>& lines) {
+  const WorldModel& world = engine.world();
+  const Formation& f = world.scenario().formation;
+  for (int id = 0; id < static_cast<int>(lines.size()); ++id)
+    if (const auto at = engine.observation_arrival(id)) lines[id].send(world.tick(), *at, shown(world, id));
+  for (int id = 0; id < static_cast<int>(lines.size()); ++id) {
+    const auto o = lines[id].take(world.tick());
+    if (!o) continue;
+    SimCommand c;
+    c.state_tick = o->sent;
+    if (id == kSheepdogId) {
+      agents.dog->observe_sheep(o->payload.flock);
+      agents.last = agents.dog->step(o->payload.self, o->payload.c_F, o->payload.t);
+      c.v = agents.last.v;
+      c.phase = agents.last.phase;
+      c.waypoint = agents.last.waypoint;
+    } else {
+      c.v = agents.sheep[static_cast<std::size_t>(f.index_of(id))].command(o->payload.sheep);
+    }
+    engine.answer(id, c);
+  }
+  engine.apply_arrived(std::vector<bool>(lines.size(), true));
+}
+
+// One tick with every message there at once: the method as MODEL.md states it.
+void direct_tick(TickEngine& engine, Agents& agents) {
+  const WorldModel& world = engine.world();
+  agents.dog->observe_sheep(sheep_positions(world));
+  agents.last = agents.dog->step(world.position(kSheepdogId), world.c_F(), world.t());
+  for (const SheepController& s : agents.sheep) engine.command(s.id(), s.command(world.observe_sheep(s.id())));
+  engine.command(kSheepdogId, agents.last.v);
+  engine.guidance(agents.last.phase, agents.last.waypoint);
+}
+
+}  // namespace
+
 LocalRunResult run_local(const Scenario& scenario, const LocalRunHooks& hooks) {
   TickEngine engine(scenario, hooks.recorder);
+  if (hooks.plan && has_simulated_links(*hooks.plan)) engine.simulate(*hooks.plan, hooks.delivery);
   const WorldModel& world = engine.world();
-  const auto dog = make_sheepdog_strategy(scenario.def.dog_strategy, sheepdog_config(scenario), scenario.map);
-  std::vector<SheepController> sheep;
+  Agents agents{make_sheepdog_strategy(scenario.def.dog_strategy, sheepdog_config(scenario), scenario.map), {}, {}};
   for (int id : scenario.formation.ids)
-    sheep.emplace_back(scenario.formation, id, scenario.def.control, scenario.def.max_speed_of(id));
+    agents.sheep.emplace_back(scenario.formation, id, scenario.def.control, scenario.def.max_speed_of(id));
+  std::vector<DelayLine<Shown>> lines(scenario.formation.ids.size() + 1);
 
   LocalRunResult result;
   std::optional<RunEnd> end;
   while (!(end = engine.begin_tick())) {
-    dog->observe_sheep(sheep_positions(world));
-    const SheepdogStep ds = dog->step(world.position(kSheepdogId), world.c_F(), world.t());
-    if (hooks.on_tick_start) hooks.on_tick_start(world, ds);
-    for (const SheepController& s : sheep) engine.command(s.id(), s.command(world.observe_sheep(s.id())));
-    engine.command(kSheepdogId, ds.v);
-    engine.guidance(ds.phase, ds.waypoint);
+    if (engine.simulated())
+      simulated_tick(engine, agents, lines);
+    else
+      direct_tick(engine, agents);
+    if (hooks.on_tick_start) hooks.on_tick_start(world, agents.last);
     if ((end = engine.close_tick())) break;
     engine.advance();
-    if (hooks.observer) hooks.observer(world, ds, engine.metrics());
+    if (hooks.observer) hooks.observer(world, agents.last, engine.metrics());
   }
   result.end = *end;
   result.reached_goal = *end == RunEnd::GoalReached;

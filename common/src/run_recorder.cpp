@@ -98,6 +98,14 @@ void RunRecorder::latency(std::uint64_t tick, const std::string& agent, double r
                     status);
 }
 
+void RunRecorder::age(std::uint64_t tick, const std::string& agent, double observation_ms, double command_ms) {
+  if (!ages_.is_open()) {
+    ages_ = CheckedFile((fs::path(dir_) / "ages.csv").string(), "w");
+    ages_.puts("tick,agent,observation_age_ms,command_age_ms\n");
+  }
+  ages_.printf("%llu,%s,%.3f,%.3f\n", static_cast<unsigned long long>(tick), agent.c_str(), observation_ms, command_ms);
+}
+
 void RunRecorder::summary(const nlohmann::json& summary) {
   write_file_atomic((fs::path(dir_) / "summary.json").string(), summary.dump(2) + "\n");
 }
@@ -106,12 +114,14 @@ void RunRecorder::flush() {
   trajectory_.flush();
   events_.flush();
   latency_.flush();
+  if (ages_.is_open()) ages_.flush();
 }
 
 void RunRecorder::close() {
   trajectory_.close();
   events_.close();
   latency_.close();
+  if (ages_.is_open()) ages_.close();
 }
 
 }  // namespace herd

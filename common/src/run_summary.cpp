@@ -43,6 +43,7 @@ nlohmann::json run_summary(const Scenario& scenario, const TickEngine& engine, c
   s["startup_s"] = times.startup_s;
   s["real_time_factor"] = times.ticking_s > 0 ? engine.world().t() / times.ticking_s : 0.0;
   s.update(outcome_figures(scenario, engine.world(), engine.metrics()));
+  if (engine.simulated()) s["simulated_network"] = engine.sim_summary();
   return s;
 }
 

@@ -23,6 +23,10 @@ struct LossSpec {
   double mean_loss() const;
 };
 
+/// Which clock a link rule acts on. Wall: on the wire, in real milliseconds (the fault
+/// transport). Simulated: in the world's own model of the network, in simulated milliseconds.
+enum class LinkClock { Wall, Simulated };
+
 /// Faults on the messages from `from` to `to` (process names, or "any").
 struct LinkFault {
   std::string from = "any";
@@ -30,6 +34,7 @@ struct LinkFault {
   LossSpec loss;
   double delay_ms = 0.0;   ///< added one-way delay, >= 0
   double jitter_ms = 0.0;  ///< delay varies uniformly in [delay - jitter, delay + jitter], <= delay
+  LinkClock clock = LinkClock::Wall;
 
   bool matches(const std::string& sender, const std::string& receiver) const;
 };

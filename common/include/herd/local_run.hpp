@@ -45,6 +45,10 @@ struct LocalRunHooks {
   TickStart on_tick_start;
   RunRecorder* recorder = nullptr;  ///< the run's rows and events: the same bytes as the world's
   std::function<void(const TickEngine&, RunEnd)> at_end;  ///< the state the run ended in, and why
+  /// A plan whose `clock: simulated` links the run goes through (herd/sim_network.hpp), as the
+  /// world does; null, or a plan without such links: every message arrives at once.
+  const FaultPlan* plan = nullptr;
+  SimDelivery delivery = SimDelivery::Reliable;
 };
 LocalRunResult run_local(const Scenario& scenario, const LocalRunHooks& hooks);
 

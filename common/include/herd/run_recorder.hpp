@@ -38,6 +38,10 @@ class RunRecorder {
   /// command has no times).
   void latency(std::uint64_t tick, const std::string& agent, double rtt_us, double agent_us,
                const char* status);
+  /// One row of ages.csv (runs under a simulated-time plan only; the file is made on the first
+  /// row): tick, agent, observation_age_ms (how old the state the agent acted on was when it
+  /// acted), command_age_ms (how long ago the agent sent the command in force).
+  void age(std::uint64_t tick, const std::string& agent, double observation_ms, double command_ms);
   /// summary.json, written to a temporary file and renamed so it is never half there.
   void summary(const nlohmann::json& summary);
   void flush();
@@ -54,7 +58,7 @@ class RunRecorder {
 
  private:
   std::string dir_;
-  CheckedFile trajectory_, events_, latency_;
+  CheckedFile trajectory_, events_, latency_, ages_;
   std::uint64_t rows_ = 0;
   std::uint64_t rows_cut_ = 0;
   double cut_until_t_ = -1.0;

@@ -6,10 +6,14 @@
 #include "herd/metrics.hpp"
 #include "herd/run_recorder.hpp"
 #include "herd/scenario.hpp"
+#include "herd/sim_network.hpp"
 #include "herd/sheepdog_controller.hpp"
 #include "herd/world_model.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -24,6 +28,14 @@ int exit_code(RunEnd end);
 
 /// The tick at which max_time is reached: the run's last row, never integrated.
 std::uint64_t max_ticks(const SimulationParams& simulation);
+
+/// An agent's answer as it travels back to the world in simulated time.
+struct SimCommand {
+  Vec2 v = Vec2::Zero();
+  Phase phase = Phase::Positioning;  ///< the sheepdog's guidance; unused for a sheep
+  std::size_t waypoint = 1;
+  std::uint64_t state_tick = 0;      ///< the tick of the state the observation described
+};
 
 class TickEngine {
  public:
@@ -44,6 +56,21 @@ class TickEngine {
   /// The Euler step from the state the tick started from; contacts into events.log and metrics.
   const StepOutcome& advance();
 
+  /// From now on the links between the world and the agents go through the network in simulated
+  /// time (herd/sim_network.hpp) of the plan's rules with `clock: simulated`.
+  void simulate(const FaultPlan& plan, SimDelivery delivery);
+  bool simulated() const { return sim_ != nullptr; }
+  /// Simulated: the tick an observation of this tick's state reaches agent `id`; nullopt: lost.
+  std::optional<std::uint64_t> observation_arrival(int id);
+  /// Simulated: agent `id` answers at this tick; its command sets off back to the world.
+  void answer(int id, const SimCommand& command);
+  /// Simulated: every agent marked in `up` moves with the newest of its commands arrived by this
+  /// tick (the sheepdog's guidance with it); with none new, the miss policy holds or zeroes its
+  /// velocity. The ages go into ages.csv. Returns the agents whose command was not finite.
+  std::vector<int> apply_arrived(const std::vector<bool>& up);
+  /// Simulated: summary.json's "simulated_network" (delivery, age percentiles); null otherwise.
+  nlohmann::json sim_summary() const;
+
   /// After a checkpoint: the guidance and which agents were in contact (world and metrics are
   /// restored through their own accessors).
   void restore(Phase phase, std::size_t waypoint, const std::vector<bool>& in_contact);
@@ -59,6 +86,8 @@ class TickEngine {
 
  private:
   void event(const std::string& text);
+  void record_ages(int id);
+  struct Sim;
 
   const Scenario& scenario_;
   RunRecorder* recorder_;
@@ -69,6 +98,7 @@ class TickEngine {
   std::size_t waypoint_ = 1;
   std::vector<bool> in_contact_;
   StepOutcome last_step_;
+  std::shared_ptr<Sim> sim_;  // null: the links are the process boundary itself
 };
 
 }  // namespace herd
