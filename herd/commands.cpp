@@ -210,8 +210,14 @@ int run_processes(const ValidRun& v, const RunEnvironment& env) {
 
 /// --in-process: no process boundary to inject a fault at, and no wall clock to tick on.
 int run_here(const ValidRun& v) {
-  if (!v.scenario.def.faults.empty()) spdlog::warn("{}: faults: the in-process run injects none", v.o.scenario);
-  const nlohmann::json summary = run_in_process(v.scenario, v.dir);
+  const bool simulated = v.plan && has_simulated_links(*v.plan);
+  if (v.plan && has_wire_faults(*v.plan))
+    spdlog::warn("{}: faults: the in-process run injects none on the wire (only links with clock: simulated act)",
+                 v.o.faults.empty() ? v.o.scenario : v.o.faults);
+  const char* env_qos = std::getenv("HERD_QOS");
+  const std::string qos = !v.o.qos.empty() ? v.o.qos : env_qos ? env_qos : "reliable";
+  const nlohmann::json summary =
+      run_in_process(v.scenario, v.dir, simulated ? &*v.plan : nullptr, sim_delivery(qos));
   const int code = summary.value("exit_code", kExitRuntime);
   if (code == kExitRuntime) {
     std::fprintf(stderr, "error: %s\n", summary.value("failure", std::string("the run failed")).c_str());

@@ -11,7 +11,8 @@ namespace herd::cli {
 
 namespace {
 
-nlohmann::json run_to_the_end(const Scenario& scenario, const std::filesystem::path& dir) {
+nlohmann::json run_to_the_end(const Scenario& scenario, const std::filesystem::path& dir, const FaultPlan* plan,
+                              SimDelivery delivery) {
   RunRecorder recorder(dir.string(), scenario);
   recorder.event(0.0, "startup: scenario " + scenario.def.name + ", " + std::to_string(scenario.formation.ids.size()) +
                           " sheep and the sheepdog, in one process (no DDS)");
@@ -19,6 +20,8 @@ nlohmann::json run_to_the_end(const Scenario& scenario, const std::filesystem::p
   nlohmann::json summary;
   LocalRunHooks hooks;
   hooks.recorder = &recorder;
+  hooks.plan = plan;
+  hooks.delivery = delivery;
   hooks.at_end = [&](const TickEngine& engine, RunEnd end) {
     const double wall_s = (now_ns() - started) / 1e9;
     summary = run_summary(scenario, engine, ending_of(end), "in-process", {wall_s, 0.0, wall_s});
@@ -32,9 +35,10 @@ nlohmann::json run_to_the_end(const Scenario& scenario, const std::filesystem::p
 
 }  // namespace
 
-nlohmann::json run_in_process(const Scenario& scenario, const std::filesystem::path& dir) {
+nlohmann::json run_in_process(const Scenario& scenario, const std::filesystem::path& dir, const FaultPlan* plan,
+                              SimDelivery delivery) {
   try {
-    return run_to_the_end(scenario, dir);
+    return run_to_the_end(scenario, dir, plan, delivery);
   } catch (const WriteError& e) {
     // The outputs are incomplete: never a success. Say so in a summary if one still fits.
     nlohmann::json s = {{"scenario", scenario.def.name}, {"reached_goal", false}, {"mode", "in-process"},

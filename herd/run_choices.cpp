@@ -64,7 +64,7 @@ Choice choose_qos(const std::string& requested, const std::string& env, int shee
 bool loses_messages(const std::optional<FaultPlan>& plan) {
   if (!plan) return false;
   for (const LinkFault& l : plan->links)
-    if (l.loss.mean_loss() > 0.0) return true;
+    if (l.clock == LinkClock::Wall && l.loss.mean_loss() > 0.0) return true;
   return false;
 }
 

@@ -6,6 +6,7 @@
 #include "herd/dds/process.hpp"
 #include "herd/dds/topics.hpp"
 #include "herd/run_files.hpp"
+#include "herd/sim_network.hpp"
 #include "herd/strategy_registry.hpp"
 
 #include <spdlog/spdlog.h>
@@ -71,9 +72,13 @@ void check_combinations(const ValidRun& v) {
   if (v.secure && o.discovery == "server") bad("--discovery server with --secure: " + std::string(kNoSecureServer));
   if (v.secure && o.in_process) bad("--in-process with --secure: an in-process run has no participant to secure");
   // No process boundary to inject a fault at, and no wall clock to tick on.
-  if (o.in_process && (!o.faults.empty() || o.mode == "realtime"))
-    bad(std::string("--in-process runs in lockstep without faults: drop ") +
-        (o.faults.empty() ? "--mode realtime" : "--faults"));
+  const bool wire = v.plan && has_wire_faults(*v.plan), simulated = v.plan && has_simulated_links(*v.plan);
+  if (o.in_process && ((wire && !o.faults.empty()) || o.mode == "realtime"))
+    bad(std::string("--in-process runs in lockstep, with no faults but links in simulated time: drop ") +
+        (o.mode == "realtime" ? "--mode realtime" : "--faults, or give its links clock: simulated"));
+  if (simulated && (o.mode == "realtime" || (o.mode.empty() && v.scenario.def.simulation.mode == TimeMode::Realtime)))
+    bad((o.faults.empty() ? o.scenario : o.faults) +
+        ": faults.links[].clock: simulated links need lockstep mode (realtime ticks on the wall clock)");
   if (v.resume && v.resume->ledger.agents.size() != v.scenario.formation.ids.size() + 1)
     bad(checkpoint_path(o.out_dir) + ": positions: " + std::to_string(v.resume->ledger.agents.size()) + " bodies where " +
         o.scenario + " has " + std::to_string(v.scenario.formation.ids.size() + 1));
@@ -103,7 +108,7 @@ ValidRun load_inputs(RunOptions o) {
   ValidRun v(std::move(o), std::move(scenario));
   v.scenario_text = std::move(text);
   v.resume = std::move(resume);
-  if (!v.o.in_process) v.plan = load_plan(v.o, v.scenario);
+  v.plan = load_plan(v.o, v.scenario);  // in process too: its links in simulated time act there
   return v;
 }
 
@@ -121,7 +126,7 @@ ValidRun validate(const RunOptions& options, const RunEnvironment& env) {
     bad("HERD_TRANSPORT: '" + env.transport + "' is neither udp nor shm");
   v.secure = v.o.secure || !v.o.keys.empty();
   v.transport = v.o.in_process ? Choice{"none", "in-process"}
-                               : choose_transport(v.o.transport, env.transport, v.sheep(), v.plan.has_value());
+                               : choose_transport(v.o.transport, env.transport, v.sheep(), v.plan && has_wire_faults(*v.plan));
   check_combinations(v);
   v.dir = v.o.out_dir.empty() ? fs::path(default_out_dir(v.scenario.def.name)) : fs::path(v.o.out_dir);
   return std::move(v);

@@ -24,6 +24,9 @@ trajectory.csv), with the fault windows of summary.json "fault_windows"
 ({kind: crash|partition, process or processes, from, to}) shaded, one colour
 per kind and labelled with the process, as Jepsen's plots shade nemesis
 activity.  A run without fault windows gets no shading.
+A run with RUN_DIR/ages.csv (links in simulated time) gets a third panel: per
+tick, the largest age over the agents of the observation acted on and of the
+command applied, in simulated ms.
 
 Needs only the standard library, numpy and matplotlib (Agg backend).  Any
 missing or malformed input ends the script with exit status 2 and a single
@@ -471,7 +474,39 @@ def fault_windows(summary, t_end):
     return out
 
 
-def plot_timeline(plan, traj, summary, edges, out_path):
+def load_ages(path, dt):
+    """ages.csv (links in simulated time) as (t, observation max, command max) per tick, ms;
+    None without the file. A torn last line is skipped with a warning; a bad row is an error."""
+    if not os.path.exists(path):
+        return None
+    with open(path, encoding="utf-8") as f:
+        text = without_torn_last_line(path, f.read())
+    lines = text.splitlines()
+    if not lines or lines[0] != "tick,agent,observation_age_ms,command_age_ms":
+        raise InputError("%s: not an ages.csv (header %r)" % (path, lines[0] if lines else ""))
+    obs, cmd = {}, {}
+    for n, line in enumerate(lines[1:], start=2):
+        parts = line.split(",")
+        try:
+            tick, o, c = int(parts[0]), float(parts[2]), float(parts[3])
+        except (ValueError, IndexError):
+            raise InputError("%s: line %d: expected tick,agent,ms,ms, got %r" % (path, n, line))
+        obs[tick] = max(obs.get(tick, 0.0), o)
+        cmd[tick] = max(cmd.get(tick, 0.0), c)
+    ticks = sorted(obs)
+    return (np.asarray(ticks, dtype=float) * dt, np.asarray([obs[k] for k in ticks]),
+            np.asarray([cmd[k] for k in ticks]))
+
+
+def plot_ages(ax, ages):
+    t, obs, cmd = ages
+    ax.step(t, obs, where="post", color="#1f77b4", linewidth=1.0)
+    ax.step(t, cmd, where="post", color="#ff7f0e", linewidth=1.0)
+    ax.set_ylabel("age, max over agents\n[ms, simulated]")
+    ax.set_ylim(bottom=0)
+
+
+def plot_timeline(plan, traj, summary, edges, out_path, ages=None):
     t = traj["t"]
     goal = np.asarray(plan["goal"], dtype=float)
     dist = np.linalg.norm(traj["cf"] - goal, axis=1)
@@ -479,8 +514,14 @@ def plot_timeline(plan, traj, summary, edges, out_path):
     t_end = float(t[-1]) if len(t) else 0.0
     windows = fault_windows(summary, t_end)
 
-    fig, (ax_d, ax_s) = plt.subplots(2, 1, figsize=(9, 5.6), dpi=120,
-                                     sharex=True)
+    if ages is not None and len(ages[0]):
+        fig, (ax_d, ax_s, ax_a) = plt.subplots(3, 1, figsize=(9, 7.4), dpi=120, sharex=True)
+        plot_ages(ax_a, ages)
+        panels = (ax_d, ax_s, ax_a)
+    else:
+        fig, (ax_d, ax_s) = plt.subplots(2, 1, figsize=(9, 5.6), dpi=120, sharex=True)
+        ax_a = None
+        panels = (ax_d, ax_s)
     step = max(1, len(t) // MAX_TRACK_POINTS)
     idx = np.unique(np.r_[np.arange(0, len(t), step), len(t) - 1])
     ax_d.plot(t[idx], dist[idx], color="black", linewidth=1.2)
@@ -498,14 +539,14 @@ def plot_timeline(plan, traj, summary, edges, out_path):
     else:
         ax_s.plot(t, distortion, color=EDGE_COLOUR, linewidth=1.0)
     ax_s.set_ylabel("max edge distortion\n|d - d*| / d*")
-    ax_s.set_xlabel("simulated time [s]")
+    (ax_a if ax_a is not None else ax_s).set_xlabel("simulated time [s]")
     ax_s.set_ylim(bottom=0)
     ax_s.set_xlim(float(t[0]) if len(t) else 0.0, max(t_end, 1e-9))
 
     kinds = []
     for kind, label, start, end in windows:
         colour = WINDOW_COLOURS.get(kind, OTHER_WINDOW_COLOUR)
-        for ax in (ax_d, ax_s):
+        for ax in panels:
             ax.axvspan(start, min(end, t_end) if t_end > start else end,
                        facecolor=colour, alpha=0.18, edgecolor=colour,
                        linewidth=0.6, zorder=0)
@@ -516,13 +557,16 @@ def plot_timeline(plan, traj, summary, edges, out_path):
                       clip_on=True)
         if kind not in kinds:
             kinds.append(kind)
-    for ax in (ax_d, ax_s):
+    for ax in panels:
         ax.grid(True, linewidth=0.4, alpha=0.6)
 
     handles = [Line2D([], [], color="black", linewidth=1.2,
                       label="$c_F$ distance to goal"),
                Line2D([], [], color=EDGE_COLOUR, linewidth=1.0,
                       label="max edge distortion")]
+    if ax_a is not None:
+        handles += [Line2D([], [], color="#1f77b4", linewidth=1.0, label="observation age"),
+                    Line2D([], [], color="#ff7f0e", linewidth=1.0, label="command age")]
     for kind in kinds:
         handles.append(Patch(facecolor=WINDOW_COLOURS.get(kind, OTHER_WINDOW_COLOUR),
                              alpha=0.35, label="%s window" % kind))
@@ -567,12 +611,16 @@ def main(argv=None):
         summary = _load_json(os.path.join(run_dir, "summary.json"),
                              required=False)
         edges = formation_edges(plan_path, plan["edges"], traj["sheep_ids"])
+        dt = (summary or {}).get("dt")
+        if not _is_num(dt):
+            dt = float(traj["t"][1] - traj["t"][0]) if len(traj["t"]) > 1 else 0.01
+        ages = load_ages(os.path.join(run_dir, "ages.csv"), float(dt))
     except InputError as e:
         print("%s: %s" % (PROG, e), file=sys.stderr)
         return 2
     plot(plan, traj, summary, edges, out_path)
     print(out_path)
-    plot_timeline(plan, traj, summary, edges, timeline_path)
+    plot_timeline(plan, traj, summary, edges, timeline_path, ages)
     print(timeline_path)
     return 0
 

@@ -185,7 +185,8 @@ class FaultTransport : public fdrtps::ChainingTransport {
     if (it == models_.end()) {
       const LinkFault* rule = descriptor_.plan.link(*sender, descriptor_.self);
       std::unique_ptr<LinkModel> model;
-      if (rule) model = std::make_unique<LinkModel>(*rule, link_seed(descriptor_.plan.seed, *sender, descriptor_.self));
+      // A rule in simulated time is the world's to model: on the wire that link is clean.
+      if (rule && rule->clock == LinkClock::Wall) model = std::make_unique<LinkModel>(*rule, link_seed(descriptor_.plan.seed, *sender, descriptor_.self));
       it = models_.emplace(*sender, std::move(model)).first;
     }
     return {it->second.get(), mix(*sender, 0)};

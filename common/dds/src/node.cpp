@@ -5,6 +5,7 @@
 
 #include "herd/dds/fault_transport.hpp"
 #include "herd/dds/security.hpp"
+#include "herd/sim_network.hpp"
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
@@ -151,7 +152,9 @@ Node::Node(int domain, const std::string& name, const NodeOptions& options) : op
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   if (options_.transport != kTransportUdp && options_.transport != kTransportShm)
     throw DdsError("transport '" + options_.transport + "' is neither " + kTransportUdp + " nor " + kTransportShm);
-  if (options_.faults) options_.transport = kTransportUdp;  // the fault transport wraps UDP
+  // The fault transport wraps UDP; links in simulated time need none (the world models them).
+  const bool wire = options_.faults && has_wire_faults(*options_.faults);
+  if (wire) options_.transport = kTransportUdp;
   const std::string& profile = options_.transport == kTransportShm ? kParticipantProfileShm : kParticipantProfile;
   fdds::DomainParticipantQos qos;
   if (factory->get_participant_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
@@ -161,7 +164,7 @@ Node::Node(int domain, const std::string& name, const NodeOptions& options) : op
   else if (options_.discovery != kDiscoverySimple)
     throw DdsError("discovery '" + options_.discovery + "' is neither " + kDiscoverySimple + " nor " + kDiscoveryStatic);
   if (!options_.keys.empty()) add_security(qos, identity_files(options_.keys, options_.process));
-  if (options_.faults) {
+  if (wire) {
     auto peers = std::make_shared<PeerRegistry>();
     install_fault_transport(qos, options_, peers);
     discovery_ = std::make_unique<DiscoveryListener>(peers);
