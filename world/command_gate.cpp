@@ -54,6 +54,11 @@ std::vector<std::string> CommandGate::take_reports(bool all) {
   return lines;
 }
 
+std::optional<CommandGate::Prefix> CommandGate::owner(int agent) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return owner_.at(agent);
+}
+
 std::uint64_t CommandGate::foreign_commands() const {
   std::lock_guard<std::mutex> lock(mutex_);
   std::uint64_t n = 0;

@@ -41,6 +41,9 @@ class CommandGate {
   /// reports the rest without the grace (the end of the run).
   std::vector<std::string> take_reports(bool all);
 
+  /// The participant that said the latest hello for `agent`, if any.
+  std::optional<Prefix> owner(int agent) const;
+
   /// Commands ignored from foreign writers (not those of a restarted agent whose hello came late).
   std::uint64_t foreign_commands() const;
 

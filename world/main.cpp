@@ -63,6 +63,11 @@ int main(int argc, char** argv) {
   for (const std::string& w : scenario->formation.warnings) spdlog::warn("{}: {}", scenario_path, w);
   options.mode = mode.empty() ? scenario->def.simulation.mode
                               : (mode == "realtime" ? TimeMode::Realtime : TimeMode::Lockstep);
+  if (options.mode == TimeMode::Realtime && options.node.faults && has_simulated_links(*options.node.faults)) {
+    spdlog::error("faults.links[].clock: simulated links need lockstep mode (realtime ticks on the wall clock): "
+                  "drop --mode realtime or use clock: wall");
+    return kExitBadInput;
+  }
   options.out_dir = out_dir;
   options.run_id = common.run_id;
   if (resume) {

@@ -31,7 +31,8 @@ void WorldApp::note_fault(const msg::FaultNotice& f) {
     if (w.kind == closes && w.process == f.process() && w.to < 0) w.to = f.t();
   if (f.kind() == msg::FAULT_CRASH)
     for (int id = 0; id < agents_; ++id)
-      if (agent_name(id) == f.process()) mark_down(id, "killed by the supervisor");
+      if (agent_name(id) == f.process() && !(schedule_ && schedule_->involves(id)))
+        mark_down(id, "killed by the supervisor");  // planned: it was out from its planned tick
 }
 
 void WorldApp::handle_notices() {
@@ -40,7 +41,8 @@ void WorldApp::handle_notices() {
   notices_.take(liveliness, faults);
   for (const Notices::Liveliness& n : liveliness) {
     recorder_.event(t(), "liveliness: " + agent_name(n.agent) + (n.alive ? " is alive" : " lost"));
-    if (!n.alive) mark_down(n.agent, "its DDS participant left");
+    // A planned crash is no news; a restarted agent's old participant may leave after it is back.
+    if (!n.alive && !(schedule_ && schedule_->involves(n.agent))) mark_down(n.agent, "its DDS participant left");
   }
   for (const msg::FaultNotice& f : faults) note_fault(f);
   for (const Notices::Refused& r : notices_.take_refused()) {
@@ -51,8 +53,12 @@ void WorldApp::handle_notices() {
   }
   // A restarted agent says hello again once it has the scenario and its endpoints.
   const std::vector<bool> hello = inbox_.take_hellos();
-  for (int id = 0; id < agents_; ++id)
-    if (hello[id] && !ledger_.agent(id).up) mark_up(id, "hello after a restart");
+  for (int id = 0; id < agents_; ++id) {
+    if (hello[id] && planned_down(id))
+      planned_hello_[id] = true;  // back at the tick of its planned restart (world_plan.cpp)
+    else if (hello[id] && !ledger_.agent(id).up)
+      mark_up(id, "hello after a restart");
+  }
   if (now_ns() - wall_.last_announce_ns > 1'000'000'000) announce();
   report_foreign(false);
 }

@@ -28,7 +28,7 @@ RunRecorder::Offsets offsets_of(const Checkpoint& c) { return {c.trajectory_byte
 // Crashes alone lose no message: the supervisor says at once whom it killed, and the world stops
 // waiting for it. Only message faults and partitions make commands go missing.
 bool loses_messages(const std::optional<FaultPlan>& plan) {
-  return plan && (!plan->links.empty() || !plan->partitions.empty());
+  return plan && (has_wall_links(*plan) || !plan->partitions.empty());
 }
 
 // Without faults nothing is lost, and a miss could only come from a slow machine: a fixed 1 s
@@ -44,8 +44,17 @@ AdaptiveDeadline::Params deadline_params(const SimulationParams& sim, bool adapt
   return p;
 }
 
+// Under a reliable QoS set nothing is lost for good: the fixed deadline waits for the repair, so
+// what arrives does not depend on the machine. Best effort gives up on a sample at the adaptive
+// deadline, or lossy runs would crawl.
 bool adapts(const Scenario& s, const WorldOptions& o) {
-  return !s.def.simulation.deadline_ms && (loses_messages(o.node.faults) || o.adaptive_deadline);
+  const bool repaired = sim_delivery(o.node.qos) == SimDelivery::Reliable && o.mode == TimeMode::Lockstep;
+  return !s.def.simulation.deadline_ms && ((loses_messages(o.node.faults) && !repaired) || o.adaptive_deadline);
+}
+
+// Crashes and partitions of agents at planned ticks: in lockstep, where ticks are the clock.
+bool schedules(const WorldOptions& o) {
+  return o.mode == TimeMode::Lockstep && o.node.faults && !FaultSchedule(*o.node.faults, 1.0).empty();
 }
 }  // namespace
 
@@ -68,6 +77,16 @@ WorldApp::WorldApp(Scenario scenario, std::string scenario_text, WorldOptions op
       state_(node_, run_id_, scenario_, options_.out_dir) {
   open_endpoints();
   observation_.run_id(run_id_);
+  if (options_.node.faults && has_simulated_links(*options_.node.faults)) {
+    engine_.simulate(*options_.node.faults, sim_delivery(options_.node.qos));
+    sim_observations_.resize(agents_);
+    shown_state_tick_.assign(agents_, 0);
+  }
+  if (schedules(options_)) {
+    schedule_.emplace(*options_.node.faults, scenario_.def.simulation.dt);
+    planned_down_.assign(agents_, false);
+    planned_hello_.assign(agents_, false);
+  }
   scenario_hash_ = text_hash(scenario_text_);
   checkpoint_every_ = std::max<std::uint64_t>(
       1, std::llround(scenario_.def.simulation.checkpoint_s / scenario_.def.simulation.dt));
@@ -83,7 +102,7 @@ void WorldApp::open_endpoints() {
         &node_.writer<msg::ObservationPubSubType>(dds::observation_topic(id), node_.per_tick(dds::kObservationWriter)));
     // An agent's command writer leaves when its participant does (closed, or its lease ran
     // out): stop waiting for it at once rather than at every deadline until it is marked lost.
-    node_.reader<msg::CommandPubSubType>(
+    writers_.command.push_back(&node_.reader<msg::CommandPubSubType>(
         dds::command_topic(id), node_.per_tick(dds::kCommandReader),
         [this, id](msg::Command& c, const dds::fdds::SampleInfo& info) {
           if (c.run_id() == run_id_ && gate_.admit(id, c, info.sample_identity.writer_guid())) inbox_.deliver(c);
@@ -91,7 +110,7 @@ void WorldApp::open_endpoints() {
         [this, id](int current, int change) {
           if (change < 0 && current == 0) inbox_.abandon(id);
           notices_.liveliness(id, current > 0);
-        });
+        }));
   }
   node_.reader<msg::HelloPubSubType>(dds::kHelloTopic, dds::kNoticeReader,
                                      [this](msg::Hello& h, const dds::fdds::SampleInfo& info) {
@@ -164,8 +183,9 @@ int WorldApp::run() {
                              ", " + std::to_string(agents_ - 1) + " sheep and the sheepdog, mode " +
                              to_string(options_.mode) + ", qos " + options_.node.qos + ", domain " +
                              std::to_string(options_.domain) + ", transport " +
-                             (options_.node.faults ? "udp" : options_.node.transport) +
+                             (wire_faults() ? "udp" : options_.node.transport) +
                              (options_.node.faults ? ", fault plan in force" : "") +
+                             (engine_.simulated() ? ", links in simulated time" : "") +
                              (options_.node.keys.empty() ? "" : ", DDS Security"));
     recorder_.event(t(), "discovery: " + transport_summary().value("discovery", std::string()));
     announce();
@@ -187,7 +207,7 @@ int WorldApp::start_ticking() {
     recorder_.event(t(), "all agents present again; going on at tick " + std::to_string(tick()));
   else
     recorder_.event(0.0, "all agents present; tick 0");
-  if (options_.node.faults && !options_.node.faults->links.empty()) {
+  if (options_.node.faults && has_wall_links(*options_.node.faults)) {
     dds::arm_message_faults();
     recorder_.event(t(), "message faults in force from tick " + std::to_string(tick()) +
                              " (discovery and startup were spared)");
@@ -214,9 +234,12 @@ int WorldApp::tick_loop() {
     if (const auto rival = guard_.rival()) return leave_for(*rival);
     // Before the clock: a crash the supervisor makes on this tick's clock finds it on disk.
     if (tick() % checkpoint_every_ == 0 && (tick() > resumed_.at_tick || !options_.resume)) write_checkpoint();
-    if (tick() % 10 == 0) publish_clock();
+    if (tick() % 10 == 0 || (schedule_ && schedule_->has_change(tick()))) publish_clock();
+    apply_schedule();
     if (const auto end = engine_.begin_tick()) return finish(ending_of(*end));
-    if (options_.mode == TimeMode::Lockstep)
+    if (options_.mode == TimeMode::Lockstep && engine_.simulated())
+      collect_simulated();
+    else if (options_.mode == TimeMode::Lockstep)
       collect_lockstep();
     else
       collect_realtime();

@@ -14,6 +14,7 @@
 #include "herd/command_ledger.hpp"
 #include "herd/dds/node.hpp"
 #include "herd/deadline.hpp"
+#include "herd/fault_schedule.hpp"
 #include "herd/run_recorder.hpp"
 #include "herd/run_summary.hpp"
 #include "herd/scenario.hpp"
@@ -58,6 +59,10 @@ class WorldApp {
   int tick_loop();
   // One tick over DDS (world_tick.cpp)
   void publish_observations();
+  void fill_observation(int id);  // observation_ for agent `id`, of this tick's state
+  // The links in simulated time (world_sim.cpp)
+  void collect_simulated();
+  std::vector<bool> show_simulated();  // the newest arrived observations out; whom they went to
   void publish_clock();
   void collect_lockstep();
   void record_miss(int id);
@@ -73,6 +78,12 @@ class WorldApp {
   void mark_up(int id, const std::string& why);
   void report_progress(bool force);
   int leave_for(const std::string& rival);  // another run's world is on this domain: exit 3
+  // Crashes and partitions at their planned ticks (world_plan.cpp)
+  void apply_schedule();
+  bool await_restart(int id);  // the restarted agent said hello and its observations reach it
+  bool planned_down(int id) const { return !planned_down_.empty() && planned_down_[id]; }
+  /// summary.json's "deterministic": whether two runs of this plan give the same bytes, and why.
+  nlohmann::json determinism() const;
   // Checkpoints (world_checkpoint.cpp)
   void write_checkpoint();         // RUN_DIR/checkpoint.json for the tick about to run
   void restore(const Checkpoint& c);
@@ -99,6 +110,8 @@ class WorldApp {
   void note_refused(const std::string& what, const std::string& why);
 
   const WorldModel& world() const { return engine_.world(); }
+  /// The plan needs the fault transport on the wire (herd/sim_network.hpp).
+  bool wire_faults() const { return options_.node.faults && has_wire_faults(*options_.node.faults); }
   double t() const { return engine_.world().t(); }
   std::uint64_t tick() const { return engine_.world().tick(); }
 
@@ -117,6 +130,7 @@ class WorldApp {
     dds::Writer<msg::RunControl>* control = nullptr;
     dds::Writer<msg::Clock>* clock = nullptr;
     std::vector<dds::Writer<msg::Observation>*> observation;  // by agent id
+    std::vector<dds::Reader<msg::Command>*> command;          // by agent id
   } writers_;
   RunRecorder recorder_;
   TickEngine engine_;
@@ -125,8 +139,12 @@ class WorldApp {
   AdaptiveDeadline deadline_;
   StatePublisher state_;  // herd/state for observers
   std::vector<FaultWindow> windows_;
+  std::optional<FaultSchedule> schedule_;           // lockstep with crashes or partitions of agents
+  std::vector<bool> planned_down_, planned_hello_;  // by agent id
   std::map<std::string, std::uint64_t> refused_writes_;  // by kind of sample
   msg::Observation observation_;
+  std::vector<DelayLine<msg::Observation>> sim_observations_;  // by agent id, in simulated time
+  std::vector<std::uint64_t> shown_state_tick_;                // of the observation each was sent last
 
   // Checkpoints (herd/checkpoint.hpp): every so many ticks, and what earlier worlds of this run
   // spent before this one went on from one.

@@ -81,13 +81,14 @@ nlohmann::json WorldApp::summary(const RunEnding& ending) const {
   s["fault_windows"] = windows;
   s["agents"] = agents_summary();
   s["writes_refused"] = refused_writes_;
+  s["deterministic"] = determinism();
   return s;
 }
 
 nlohmann::json WorldApp::transport_summary() const {
   const bool adaptive = deadline_.params().floor_ms < deadline_.params().ceiling_ms;
   return {{"qos", options_.node.qos},
-          {"transport", options_.node.faults ? "udp+faults" : options_.node.transport},
+          {"transport", wire_faults() ? "udp+faults" : options_.node.transport},
           {"discovery", discovery_mode()},
           {"miss_policy", to_string(scenario_.def.simulation.miss_policy)},
           {"deadline_ms", deadline_.deadline_ms()},

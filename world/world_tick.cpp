@@ -11,18 +11,23 @@ namespace herd::world {
 
 using Clock = std::chrono::steady_clock;
 
-void WorldApp::publish_observations() {
-  wall_.tick_sent_ns = now_ns();
+void WorldApp::fill_observation(int id) {
   observation_.tick(tick());
   observation_.t(t());
+  if (id == kSheepdogId) {
+    dds::fill_sheepdog_observation(world(), observation_);
+    observation_.resume_phase(dds::to_msg(engine_.phase()));
+    observation_.resume_waypoint(static_cast<std::uint32_t>(engine_.waypoint()));
+  } else {
+    dds::fill_sheep_observation(world().observe_sheep(id), observation_);
+  }
+}
+
+void WorldApp::publish_observations() {
+  wall_.tick_sent_ns = now_ns();
   for (int id = 0; id < agents_; ++id) {
-    if (id == kSheepdogId) {
-      dds::fill_sheepdog_observation(world(), observation_);
-      observation_.resume_phase(dds::to_msg(engine_.phase()));
-      observation_.resume_waypoint(static_cast<std::uint32_t>(engine_.waypoint()));
-    } else {
-      dds::fill_sheep_observation(world().observe_sheep(id), observation_);
-    }
+    if (planned_down(id)) continue;  // crashed or cut off as planned: nothing for it to repair later
+    fill_observation(id);
     observation_.seq(ledger_.next_observation(id));
     observation_.world_sent_ns(now_ns());
     if (sent(writers_.observation[id]->write(observation_), *writers_.observation[id], "observation"))
@@ -50,6 +55,11 @@ void WorldApp::take(int id, const Inbox::Arrival& arrival, const char* status) {
   if (std::string(status) != "ok") return;
   ledger_.answered(id);
   if (!ledger_.agent(id).up) mark_up(id, "its commands arrive again");
+  if (engine_.simulated()) {
+    // It sets off back to the world in simulated time; it moves the agent when it arrives.
+    engine_.answer(id, {dds::from_msg(c.velocity()), dds::from_msg(c.phase()), c.waypoint(), shown_state_tick_[id]});
+    return;
+  }
   if (!engine_.command(id, dds::from_msg(c.velocity()))) {
     ledger_.rejected(id);
     recorder_.event(t(), "rejected a command that is not finite from " + agent_name(id));
@@ -80,7 +90,9 @@ void WorldApp::collect_lockstep() {
 
 void WorldApp::record_miss(int id) {
   const bool lost = ledger_.missed(tick(), id);
-  if (scenario_.def.simulation.miss_policy == MissPolicy::Zero) engine_.command(id, Vec2::Zero());
+  // In simulated time the policy acts when no command arrives by the model (apply_arrived).
+  if (scenario_.def.simulation.miss_policy == MissPolicy::Zero && !engine_.simulated())
+    engine_.command(id, Vec2::Zero());
   // else: the previous command is held; WorldModel keeps the last velocity it accepted.
   const std::uint64_t missed = ledger_.agent(id).missed;
   if (missed <= 20 || missed % 100 == 0)
