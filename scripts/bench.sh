@@ -5,7 +5,8 @@
 #   (c) a table, the targets (PASS/FAIL each) and $BUILD_DIR/bench-results.json,
 #   (d) the same run secure and plain (bench/secure_overhead.sh), and with a viewer attached and
 #       without (bench/viewer_overhead.sh), and the cost of the world's checkpoints
-#       (bench/checkpoint_cost.sh), each against its target.
+#       (bench/checkpoint_cost.sh), and a plan in simulated time against none
+#       (bench/simtime_overhead.sh), each against its target.
 # `bench.sh --scale` runs the scale benchmark instead (bench/scale.sh: 4 to 100 sheep).
 # `bench.sh --strategies` runs the strategy benchmark instead (bench/strategies.sh: every sheepdog
 # strategy on the shipped scenarios and on generated hard maps, in-process).
@@ -255,4 +256,7 @@ echo "== a viewer attached (bench/viewer_overhead.sh) =="
 echo
 echo "== world checkpoints (bench/checkpoint_cost.sh) =="
 "$ROOT/bench/checkpoint_cost.sh" --build "$BUILD_DIR" --domain "$RUN_DOMAIN" || STATUS=1
+echo
+echo "== links in simulated time (bench/simtime_overhead.sh) =="
+"$ROOT/bench/simtime_overhead.sh" --build "$BUILD_DIR" --domain "$RUN_DOMAIN" || STATUS=1
 exit "$STATUS"
