@@ -75,10 +75,8 @@ nlohmann::json WorldApp::determinism() const {
     why = "simulation.deadline_ms under faults on the wire: a repair may come after it";
   else if (options_.adaptive_deadline)
     why = "--adaptive-deadline: the deadline follows the machine's round trips";
-  else if (crashes_world(options_.node.faults))
-    why = "a world crash: the new world starts on the wall clock";
-  else if (options_.resume || resumed_.resumes > 0)
-    why = "resumed from a checkpoint";
+  else if (engine_.simulated() && (crashes_world(options_.node.faults) || options_.resume || resumed_.resumes > 0))
+    why = "resumed from a checkpoint under links in simulated time: the messages in flight are not in it";
   return {{"by_construction", why.empty()}, {"why", why.empty() ? "lockstep, and every message that counts arrives" : why}};
 }
 
