@@ -22,7 +22,7 @@ COPY common/ common/
 COPY config/ config/
 COPY herd/ herd/
 COPY idl/ idl/
-COPY scripts/plot_run.py scripts/plot_sweep.py scripts/
+COPY scripts/plot_run.py scripts/plot_sweep.py scripts/sweep_stats.py scripts/
 COPY sheepdog/ sheepdog/
 COPY world/ world/
 ENV CCACHE_DIR=/ccache

@@ -1,4 +1,4 @@
-// `herd sweep SPEC.yaml --out DIR`: one `herd run` per cell of scenario x loss x QoS x seed.
+// `herd sweep SPEC.yaml --out DIR`: one `herd run` per cell of the spec's grid, jobs at a time.
 #include "sweep.hpp"
 
 #include "domain_lock.hpp"
@@ -49,46 +49,19 @@ using yaml_field::fmt;
 // Figures in results.csv, the progress line and spec errors carry 10 significant digits.
 std::string fmt_number(double x) { return fmt(x, 10); }
 
-fs::path resolve_scenario(const std::string& p, const fs::path& spec_dir) {
-  const fs::path rel(p);
-  std::vector<fs::path> candidates{rel};
-  if (rel.is_relative()) candidates.insert(candidates.end(), {spec_dir / rel, spec_dir.parent_path() / rel});
-  for (const fs::path& c : candidates) {
-    std::error_code ec;
-    if (fs::is_regular_file(c, ec)) return fs::absolute(c).lexically_normal();
-  }
-  return {};
-}
-
-bool known_process(const std::string& name, int sheep_count, bool allow_any) {
-  if (allow_any && name == "any") return true;
-  if (name == "world" || name == "sheepdog") return true;
-  if (name.rfind("sheep-", 0) != 0 || name.size() == 6) return false;
-  const std::string digits = name.substr(6);
-  if (!std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; })) return false;
-  if (digits.size() > 6) return false;
-  const int id = std::stoi(digits);
-  return id >= 1 && id <= sheep_count;
-}
-
 // ------------------------------------------------------------------------------------------------
 // Cells, outcomes, results.csv
 
-struct Cell {
-  std::size_t index = 0;
-  std::string scenario;       ///< resolved path
+struct Cell : SweepCell {
+  std::string scenario_path;  ///< resolved path
   std::string scenario_name;  ///< the scenario's name:
-  double loss = 0.0;
-  std::string qos;
-  std::uint64_t seed = 0;
+  std::vector<std::string> axes;  ///< sweep_axis_values()
+  bool in_process = false;
   int domain = 0;
-  std::string name;  ///< <scenario>-loss<L>-<qos>-s<seed>
   fs::path dir;
 };
 
-std::string describe_cell(const Cell& c) {
-  return c.scenario_name + " loss " + fmt(c.loss) + " " + c.qos + " s" + std::to_string(c.seed);
-}
+std::string describe_cell(const Cell& c) { return c.name; }
 
 // The numeric figures of summary.json that go into results.csv, by dotted path.
 const std::vector<std::string>& figure_columns() {
@@ -139,10 +112,13 @@ std::string number_cell(const nlohmann::json* v) {
   return "";
 }
 
-std::string csv_header() {
+/// Today's columns first, in their order; the axes beyond scenario, loss, qos and seed after them.
+std::string csv_header(const SweepSpec& spec) {
   std::string h = "scenario,loss,qos,seed,exit_code,reached_goal";
   for (const std::string& c : figure_columns()) h += "," + c;
-  return h + ",run_wall_s,jobs,trajectory_fnv1a,domain,end_reason,run_dir";
+  h += ",run_wall_s,jobs,trajectory_fnv1a,domain,end_reason,run_dir";
+  for (const std::string& c : sweep_axis_columns(spec)) h += "," + csv_cell(c);
+  return h + ",run_kind";
 }
 
 struct Outcome {
@@ -184,9 +160,10 @@ std::string csv_row(const Cell& c, const Outcome& o, int jobs) {
   if (o.summary.contains("failure") && o.summary["failure"].is_string()) reason = o.summary["failure"].get<std::string>();
   if (!o.problem.empty()) reason = o.problem;
   r += "," + fmt_number(o.wall_s) + "," + std::to_string(jobs) + "," + trajectory_hash(c.dir) + "," +
-       std::to_string(c.domain) + "," + csv_cell(reason) + "," +
+       (c.domain >= 0 ? std::to_string(c.domain) : std::string()) + "," + csv_cell(reason) + "," +
        csv_cell((fs::path("runs") / c.name).string());
-  return r;
+  for (const std::string& v : c.axes) r += "," + csv_cell(v);
+  return r + "," + (c.in_process ? "in-process" : "processes");
 }
 
 /// The first error a failed run logged ("[world] [error] ..." or "error: ..."), for its row.
@@ -329,153 +306,31 @@ bool run_plot(const std::vector<std::string>& argv) {
 
 namespace {
 
-void parse_scenarios(const Field& top, const fs::path& spec_dir, SweepSpec& spec, std::vector<int>& sheep_counts) {
-  for (const Field& f : top.require_non_null("scenarios").one_or_more()) {
-    const std::string p = f.text();
-    const fs::path resolved = resolve_scenario(p, spec_dir);
-    f.check(!resolved.empty(), "no such file '" + p + "' (looked in the current directory, " + spec_dir.string() +
-                                   " and " + spec_dir.parent_path().string() + ")");
-    const Scenario s = load_scenario(resolved.string());  // throws ScenarioError naming that file
-    f.check(std::find(spec.scenario_names.begin(), spec.scenario_names.end(), s.def.name) == spec.scenario_names.end(),
-            "a second scenario named '" + s.def.name + "' (" + p + "): the run directories would collide");
-    spec.scenarios.push_back(resolved.string());
-    spec.scenario_names.push_back(s.def.name);
-    sheep_counts.push_back(static_cast<int>(s.formation.ids.size()));
-  }
-}
-
-std::vector<double> parse_loss(const Field& top) {
-  const auto f = top.optional_non_null("loss");
-  if (!f) return {0.0};
-  std::vector<double> loss;
-  for (const Field& item : f->one_or_more()) {
-    const double v = item.number();
-    item.check(v >= 0.0 && v <= 1.0, "a probability must lie in [0, 1], got " + fmt_number(v));
-    item.check(std::find(loss.begin(), loss.end(), v) == loss.end(), "duplicate value " + fmt_number(v));
-    loss.push_back(v);
-  }
-  return loss;
-}
-
-std::vector<std::string> parse_qos(const Field& top) {
-  const auto f = top.optional_non_null("qos");
-  if (!f) return {"reliable"};
-  std::vector<std::string> qos;
-  for (const Field& item : f->one_or_more()) {
-    const std::string q = item.text();
-    item.check(q == "reliable" || q == "reliable_large" || q == "best_effort",
-               "expected reliable, reliable_large or best_effort, got " + item.describe());
-    item.check(std::find(qos.begin(), qos.end(), q) == qos.end(), "duplicate value '" + q + "'");
-    qos.push_back(q);
-  }
-  return qos;
-}
-
-std::vector<std::uint64_t> parse_seeds(const Field& top) {
-  const auto f = top.optional_non_null("seeds");
-  if (!f) return {1};
-  std::vector<std::uint64_t> seeds;
-  for (const Field& item : f->one_or_more()) {
-    const std::uint64_t v = item.unsigned64();
-    item.check(item.text().size() <= 19, "expected a non-negative integer below 10^19, got " + item.describe());
-    item.check(std::find(seeds.begin(), seeds.end(), v) == seeds.end(), "duplicate value " + std::to_string(v));
-    seeds.push_back(v);
-  }
-  return seeds;
-}
-
-void parse_link(const Field& top, const std::vector<int>& sheep_counts, SweepSpec& spec) {
-  const auto f = top.optional_non_null("link");
-  if (!f) return;
-  f->check_keys({"from", "to"});
-  for (const char* end : {"from", "to"}) {
-    const auto e = f->optional_non_null(end);
-    if (!e) continue;
-    const std::string v = e->text();
-    for (std::size_t k = 0; k < spec.scenarios.size(); ++k)
-      e->check(known_process(v, sheep_counts[k], true),
-               "unknown process '" + v + "' for scenario " + spec.scenario_names[k] +
-                   " (any, world, sheepdog, sheep-1 .. sheep-" + std::to_string(sheep_counts[k]) + ")");
-    (std::string(end) == "from" ? spec.link_from : spec.link_to) = v;
-  }
-}
-
-}  // namespace
-
-SweepSpec load_sweep_spec(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ScenarioError(path, "(file)", "cannot read the file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  const YAML::Node root = yaml_field::load_document(buffer.str(), path);
-  const Field top(root, "", path);
-  top.check_keys({"name", "scenarios", "loss", "qos", "seeds", "link", "max_time"});
-
-  SweepSpec spec;
-  const Field name = top.require_non_null("name");
-  spec.name = name.text();
-  name.check(!spec.name.empty() && spec.name.find('/') == std::string::npos && spec.name != "." && spec.name != "..",
-             "must be a non-empty name without '/', got " + name.describe());
-  std::vector<int> sheep_counts;
-  parse_scenarios(top, fs::absolute(fs::path(path)).parent_path(), spec, sheep_counts);
-  spec.loss = parse_loss(top);
-  spec.qos = parse_qos(top);
-  spec.seeds = parse_seeds(top);
-  parse_link(top, sheep_counts, spec);
-  if (const auto f = top.optional_non_null("max_time")) {
-    const double v = f->number();
-    f->check(v > 0.0, "must be > 0, got " + fmt_number(v));
-    spec.max_time = v;
-  }
-  return spec;
-}
-
-std::string sweep_fault_yaml(const SweepSpec& spec, double loss, std::uint64_t seed) {
-  std::ostringstream y;
-  y << "# written by herd sweep " << spec.name << ": Bernoulli loss " << fmt(loss) << " on " << spec.link_from
-    << " -> " << spec.link_to << "\n";
-  y << "faults:\n";
-  y << "  seed: " << seed << "\n";
-  if (loss > 0.0)
-    y << "  links:\n    - {from: " << spec.link_from << ", to: " << spec.link_to << ", loss: " << fmt(loss)
-      << "}\n";
-  else
-    y << "  links: []\n";
-  return y.str();
-}
-
-int default_sweep_jobs() { return 2 * static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
-
-namespace {
-
 std::vector<Cell> make_cells(const SweepSpec& spec, const fs::path& dir) {
   std::vector<Cell> cells;
-  for (std::size_t si = 0; si < spec.scenarios.size(); ++si)
-    for (double loss : spec.loss)
-      for (const std::string& qos : spec.qos)
-        for (std::uint64_t seed : spec.seeds) {
-          Cell c;
-          c.index = cells.size();
-          c.scenario = spec.scenarios[si];
-          c.scenario_name = spec.scenario_names[si];
-          c.loss = loss;
-          c.qos = qos;
-          c.seed = seed;
-          c.name = c.scenario_name + "-loss" + fmt(loss) + "-" + qos + "-s" + std::to_string(seed);
-          c.dir = dir / "runs" / c.name;
-          cells.push_back(std::move(c));
-        }
+  for (SweepCell& sc : sweep_cells(spec)) {
+    Cell c;
+    static_cast<SweepCell&>(c) = std::move(sc);
+    c.scenario_path = spec.scenarios[c.scenario];
+    c.scenario_name = spec.scenario_names[c.scenario];
+    c.axes = sweep_axis_values(spec, c);
+    c.in_process = sweep_cell_in_process(spec, c);
+    c.dir = dir / "runs" / c.name;
+    cells.push_back(std::move(c));
+  }
   return cells;
 }
 
-/// The lossiest runs take longest (reliable at 50 % loss: minutes): started first, they no longer
-/// leave one job running alone at the end. The files keep the cells' order.
+/// The lossiest and slowest runs take longest (reliable at 50 % loss: minutes): started first, they
+/// no longer leave one job running alone at the end. The files keep the cells' order.
 std::vector<std::size_t> run_order(const std::vector<Cell>& cells, int jobs) {
   std::vector<std::size_t> order(cells.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   if (jobs > 1)
     std::stable_sort(order.begin(), order.end(),
-                     [&cells](std::size_t a, std::size_t b) { return cells[a].loss > cells[b].loss; });
+                     [&cells](std::size_t a, std::size_t b) {
+                       return std::make_pair(cells[a].loss, cells[a].delay_ms) > std::make_pair(cells[b].loss, cells[b].delay_ms);
+                     });
   return order;
 }
 
@@ -486,11 +341,14 @@ class SweepRun {
       : spec_(spec), o_(o), dir_(dir), jobs_(jobs), cells_(make_cells(spec, dir)),
         order_(run_order(cells_, jobs)), progress_(cells_.size(), jobs),
         results_((dir / "results.csv").string(), "w") {
-    results_.puts(csv_header() + "\n");
+    results_.puts(csv_header(spec) + "\n");
     results_.flush();
   }
 
   std::size_t size() const { return cells_.size(); }
+  std::size_t in_process_cells() const {
+    return static_cast<std::size_t>(std::count_if(cells_.begin(), cells_.end(), [](const Cell& c) { return c.in_process; }));
+  }
   /// Runs every cell; false when a signal stopped the sweep.
   bool run();
   /// results.csv in the cells' order (runs end out of order), checked.
@@ -532,38 +390,64 @@ void SweepRun::record(const Cell& c, const Outcome& out) {
   progress_.finished(c.index, out.wall_s, describe_cell(c) + ": " + outcome_text(out));
 }
 
+/// `herd run` for one cell: in-process where the cell allows, else processes with the cell's fault plan.
+std::vector<std::string> cell_argv(const Cell& c, const std::string& scenario, const fs::path& faults) {
+  std::vector<std::string> argv{(exe_dir() / "herd").string(), "run", scenario, "--out", c.dir.string(),
+                                "--no-plot", "--log-level", "warn"};
+  if (!c.strategy.empty()) argv.insert(argv.end(), {"--strategy", c.strategy});
+  if (c.in_process && sweep_cell_fault_free(c)) {
+    argv.push_back("--in-process");
+    return argv;
+  }
+  if (c.in_process) {  // links in simulated time: the plan and the QoS set decide what arrives when
+    argv.insert(argv.end(), {"--in-process", "--qos", c.qos, "--faults", faults.string()});
+    return argv;
+  }
+  if (!c.mode.empty()) argv.insert(argv.end(), {"--mode", c.mode});
+  // Discovery and hellos cross the same lossy links: at 50 % loss they can take longer than herd
+  // run's default 30 s.
+  argv.insert(argv.end(), {"--domain", std::to_string(c.domain), "--qos", c.qos, "--faults", faults.string(),
+                           "--agent-log-level", "warn", "--startup-timeout", "120"});
+  return argv;
+}
+
+/// The cell's directory, its fault plan and, when it changes scenario values, its scenario file.
+/// Returns the scenario file to run. Throws WriteError.
+std::string prepare_cell(const SweepSpec& spec, const Cell& c) {
+  std::error_code e;
+  fs::remove_all(c.dir, e);  // a stale summary.json from an earlier sweep must not be read as this run's
+  fs::create_directories(c.dir, e);
+  if (e) throw WriteError(c.dir.string(), e.message());
+  write_file_atomic((c.dir / "faults.yaml").string(), sweep_fault_yaml(spec, c));
+  const std::optional<std::string> text = sweep_cell_scenario(spec, c);
+  if (!text) return c.scenario_path;
+  const fs::path file = c.dir / "cell_scenario.yaml";  // herd run writes its own copy as scenario.yaml
+  write_file_atomic(file.string(), *text);
+  return file.string();
+}
+
 void SweepRun::start_next() {
   Cell& c = cells_[order_[next_++]];
   // The lowest domain no running cell holds: runs started out of order never share one.
   for (c.domain = o_.domain_base; domains_in_use_.count(c.domain); ++c.domain) {
   }
+  if (c.in_process) c.domain = -1;  // no DDS: no domain held
   Outcome out;
-  const fs::path faults = c.dir / "faults.yaml";
+  std::string scenario;
   try {
-    std::error_code e;
-    fs::remove_all(c.dir, e);  // a stale summary.json from an earlier sweep must not be read as this run's
-    fs::create_directories(c.dir, e);
-    if (e) throw WriteError(c.dir.string(), e.message());
-    write_file_atomic(faults.string(), sweep_fault_yaml(spec_, c.loss, c.seed));
-  } catch (const WriteError& e) {
+    scenario = prepare_cell(spec_, c);
+  } catch (const std::exception& e) {  // WriteError, or a scenario that stopped being readable
     out.problem = std::string("cannot prepare the run: ") + e.what();
     return record(c, out);
   }
   try {
-    sup_.start({c.name,
-                {(exe_dir() / "herd").string(), "run", c.scenario, "--out", c.dir.string(), "--domain",
-                 std::to_string(c.domain), "--qos", c.qos, "--faults", faults.string(), "--no-plot", "--log-level",
-                 "warn", "--agent-log-level", "warn",
-                 // Discovery and hellos cross the same lossy links: at 50 % loss they can take
-                 // longer than herd run's default 30 s.
-                 "--startup-timeout", "120"},
-                (c.dir / "herd.log").string(), {}});
+    sup_.start({c.name, cell_argv(c, scenario, c.dir / "faults.yaml"), (c.dir / "herd.log").string(), {}});
   } catch (const std::exception& ex) {
     out.problem = std::string("could not start herd run: ") + ex.what();
     return record(c, out);
   }
   running_[c.name] = {c.index, Clock::now()};
-  domains_in_use_.insert(c.domain);
+  if (!c.in_process) domains_in_use_.insert(c.domain);
   progress_.started(c.index);
 }
 
@@ -610,7 +494,7 @@ void SweepRun::finish_results() {
   results_.close();
   if (jobs_ <= 1) return;
   std::sort(rows_.begin(), rows_.end());
-  std::string text = csv_header() + "\n";
+  std::string text = csv_header(spec_) + "\n";
   for (const auto& [index, row] : rows_) text += row + "\n";
   write_file_atomic((dir_ / "results.csv").string(), text);
 }
@@ -640,11 +524,11 @@ fs::path make_sweep_dir(const SweepOptions& o, const SweepSpec& spec) {
 int run_sweep(const SweepOptions& o, const SweepSpec& spec, int jobs) {
   const fs::path dir = make_sweep_dir(o, spec);
   SweepRun run(spec, o, dir, jobs);
-  std::fprintf(stderr, "herd sweep %s: %zu runs (%zu scenario%s x %zu loss x %zu qos x %zu seed%s), %d at a time, "
-               "domains %d..%d; outputs in %s\n",
-               spec.name.c_str(), run.size(), spec.scenarios.size(), spec.scenarios.size() == 1 ? "" : "s",
-               spec.loss.size(), spec.qos.size(), spec.seeds.size(), spec.seeds.size() == 1 ? "" : "s", jobs,
-               o.domain_base, o.domain_base + std::min(jobs, static_cast<int>(run.size())) - 1, dir.c_str());
+  const std::size_t local = run.in_process_cells();
+  std::fprintf(stderr, "herd sweep %s: %zu runs (%zu in-process, %zu with processes), %d at a time, domains %d..%d; "
+               "outputs in %s\n",
+               spec.name.c_str(), run.size(), local, run.size() - local, jobs, o.domain_base,
+               o.domain_base + std::min(jobs, static_cast<int>(run.size())) - 1, dir.c_str());
   const bool complete = run.run();
   run.finish_results();
   const std::size_t ran = run.goals + run.misses + run.failures;
@@ -675,11 +559,6 @@ int sweep(const SweepOptions& o) {
     return kExitBadInput;
   }
   const int jobs = std::min(o.jobs == 0 ? default_sweep_jobs() : o.jobs, kMaxDomain + 1 - o.domain_base);
-  if (spec.max_time)
-    std::fprintf(stderr,
-                 "warning: %s: max_time: not passed on (herd run has no such flag); each scenario's own "
-                 "simulation.max_time applies\n",
-                 o.spec.c_str());
   try {
     return run_sweep(o, spec, jobs);
   } catch (const std::exception& e) {  // a write that failed (WriteError names the file), or worse

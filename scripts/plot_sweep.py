@@ -3,23 +3,35 @@
 
 Usage:
     /usr/bin/python3 scripts/plot_sweep.py DIR
+    /usr/bin/python3 scripts/plot_sweep.py DIR --x delay_ms --y time_to_goal [--hue strategy]
+                                           [--style bars|band] [--out FILE.png]
 
-Reads DIR/results.csv (one row per run: scenario, loss, qos, seed, exit_code,
-reached_goal and the run's summary figures flattened with dots) and every
-run's DIR/runs/<run>/latency.csv, and writes:
+Reads DIR/results.csv (one row per run: its axes -- scenario, loss, qos, seed, delay_ms,
+jitter_ms, loss_model, clock, mode, strategy, max_time and any scenario key path the sweep
+varied -- the run's exit status and its summary figures flattened with dots) and every
+run's DIR/runs/<run>/latency.csv.  Without --x it writes:
 
-  DIR/table.md              medians per cell (scenario, loss, qos)
-  DIR/success_vs_loss.png   share of runs that reached the goal
-  DIR/time_vs_loss.png      simulated time to the goal (successful runs)
+  DIR/table.md                per cell (one value of every axis but the seed): runs,
+                              success rate with its 95 % Wilson interval, and each figure
+                              as median [q1, q3] (5 runs or more) or median [min, max]
+  DIR/success_vs_loss.png     share of runs that reached the goal, Wilson error bars
+  DIR/time_vs_loss.png        simulated time to the goal (successful runs), spread as above
   DIR/distortion_vs_loss.png  max formation distortion
-  DIR/rtt_cdf.png           CDF of the command round trip, per loss level,
-                            one panel per QoS profile
+  DIR/rtt_cdf.png             CDF of the command round trip, per loss level, per QoS set
+  DIR/<same>_vs_<axis>.png    the three figures above against every other numeric axis
+                              the sweep varied (delay_ms, jitter_ms, max_time, ...)
 
-A missing column or an empty cell (a figure that a run did not report) is
-skipped, never fatal.  Runs that failed (exit status 2 or 3) count in the
-table's run count but not in the medians or the success rate.  Needs only
-the standard library and matplotlib (Agg backend).  A missing or malformed
-results.csv ends the script with exit status 2 and one message.
+With --x AXIS --y METRIC [--where AXIS=VALUE ...] it draws that one plot (default DIR/<METRIC>_vs_<AXIS>.png): any axis
+against any metric -- time_to_goal (successful runs), success_rate, or any numeric column of
+results.csv (max_distortion, commands_missed, rtt_us.p99 ...) -- one line per value of --hue
+(and of every other axis the sweep varied, so that no two cells are pooled), one panel per
+scenario.  Error bars by default, bands with --style band.
+
+A missing column or an empty cell (a figure that a run did not report) is skipped, never
+fatal.  Runs that failed (exit status 2 or 3) count in the table's run count but not in the
+figures or the success rate.  Needs only the standard library, matplotlib (Agg backend) and
+sweep_stats.py beside this script.  A missing or malformed results.csv, or an unknown axis or
+metric, ends the script with exit status 2 and one message.
 """
 
 import argparse
@@ -29,6 +41,9 @@ import math
 import os
 import statistics
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import sweep_stats as st  # noqa: E402
 
 import matplotlib
 
@@ -42,6 +57,12 @@ QOS_STYLE = {
 }
 OTHER_STYLE = dict(color="#555555", marker="^", linestyle=":")
 MAX_CDF_POINTS = 2000
+# The axes of a run, in results.csv's order; the scenario key paths a sweep varied sit between
+# max_time and run_kind.
+BASE_AXES = ["scenario", "loss", "qos", "delay_ms", "jitter_ms", "loss_model", "clock",
+             "mode", "strategy", "max_time"]
+METRIC_ALIASES = {"distortion": "max_distortion", "time": "time_to_goal",
+                  "success": "success_rate"}
 
 
 class InputError(Exception):
@@ -154,83 +175,129 @@ def read_latency(run_dir):
 
 
 # --------------------------------------------------------------------------
+# axes and cells
+
+
+def axis_columns(fieldnames):
+    """The axes results.csv holds (without seed), in its order."""
+    cols = [c for c in BASE_AXES if c in fieldnames]
+    if "max_time" in fieldnames and "run_kind" in fieldnames:
+        a, b = fieldnames.index("max_time"), fieldnames.index("run_kind")
+        cols += [c for c in fieldnames[a + 1:b] if c not in cols]
+    return cols
+
+
+def is_numeric_axis(rows, axis):
+    vals = [(r.get(axis) or "").strip() for r in rows]
+    return bool(vals) and all(num(r, axis) is not None for r in rows)
+
+
+def axis_values(rows, axis):
+    """The distinct values of an axis: numbers sorted, names in first-seen order (QoS sets
+    reliable first)."""
+    if is_numeric_axis(rows, axis):
+        return sorted(set(num(r, axis) for r in rows))
+    seen = []
+    for r in rows:
+        v = (r.get(axis) or "").strip()
+        if v not in seen:
+            seen.append(v)
+    return ordered(seen, ("reliable", "best_effort")) if axis == "qos" else seen
+
+
+def value_of(row, axis, numeric):
+    return num(row, axis) if numeric else (row.get(axis) or "").strip()
+
+
+def varying(rows, axes):
+    return [a for a in axes if len(axis_values(rows, a)) > 1]
+
+
+def fmt_value(v):
+    return ("%g" % v) if isinstance(v, float) else str(v)
+
+
+# --------------------------------------------------------------------------
+# metrics: each gives, for the runs of one cell, (centre, low, high) or None
+
+
+def metric_of(name):
+    name = METRIC_ALIASES.get(name, name)
+    if name == "success_rate":
+        def success(runs):
+            ok = [r for r in runs if ended(r)]
+            wins = sum(1 for r in ok if succeeded(r))
+            w = st.wilson(wins, len(ok))
+            return None if w is None else (100.0 * wins / len(ok), 100 * w[0], 100 * w[1])
+        return success
+    column = "sim_time_s" if name == "time_to_goal" else name
+    among = succeeded if name == "time_to_goal" else ended
+
+    def spread(runs):
+        s = st.spread([num(r, column) for r in runs if among(r)])
+        return None if s is None else s[:3]
+    return spread
+
+
+METRIC_LABELS = {
+    "success_rate": "runs that reached the goal [%] (95 % Wilson interval)",
+    "time_to_goal": "simulated time to goal [s] (successful runs)",
+    "max_distortion": "max edge distortion |d - d*| / d*",
+}
+
+
+# --------------------------------------------------------------------------
 # the table
 
 
-def cell_key(row):
-    return (row["scenario"], row["_loss"], row["qos"])
-
-
-def group(rows):
-    cells = {}
-    for row in rows:
-        cells.setdefault(cell_key(row), []).append(row)
-    return cells
-
-
-def cell_stats(runs):
+def cell_row(runs):
     ok = [r for r in runs if ended(r)]
     wins = [r for r in ok if succeeded(r)]
 
-    def med(key, among=ok):
-        return median([num(r, key) for r in among])
+    def spr(key, among=ok, spec="%.1f"):
+        return st.fmt_spread(st.spread([num(r, key) for r in among]), spec)
+
+    def med(key, spec):
+        m = median([num(r, key) for r in ok])
+        return "-" if m is None else spec % m
 
     wall = [num(r, "wall_time_s") if num(r, "wall_time_s") is not None
             else num(r, "run_wall_s") for r in ok]
-    return {
-        "runs": len(runs),
-        "ended": len(ok),
-        "failed": len(runs) - len(ok),
-        "success": (len(wins) / len(ok)) if ok else None,
-        "time": med("sim_time_s", wins),
-        "distortion": med("max_distortion"),
-        "rtt_p50": med("rtt_us.p50"),
-        "rtt_p99": med("rtt_us.p99"),
-        "cmd_loss": med("links.command.loss_ratio"),
-        "missed": med("commands_missed"),
-        "late": med("commands_late"),
-        "wall": median(wall),
-    }
+    wall_m = median(wall)
+    return [str(len(runs)), str(len(runs) - len(ok)), st.fmt_rate(len(wins), len(ok)),
+            spr("sim_time_s", wins), spr("max_distortion", ok, "%.4f"),
+            med("rtt_us.p50", "%.0f"), med("rtt_us.p99", "%.0f"),
+            med("links.command.loss_ratio", "%.3f"), spr("commands_missed", ok, "%g"),
+            med("commands_late", "%g"), "-" if wall_m is None else "%.2f" % wall_m]
 
 
-def fmt(v, spec):
-    return "-" if v is None else spec % v
-
-
-def write_table(path, rows, scenarios, losses, qoses):
-    cells = group(rows)
+def write_table(path, rows, axes):
+    # scenario, loss and qos always; every other axis where the sweep varies it
+    shown = [a for a in axes if a in ("scenario", "loss", "qos")] + \
+        [a for a in varying(rows, axes) if a not in ("scenario", "loss", "qos")]
     lines = [
         "# Sweep results",
         "",
-        "Medians per cell over the runs that ended as an experiment (exit "
-        "status 0 or 1); time to goal over the runs that reached it. "
-        "`-`: no run reported the figure.",
+        "One row per cell (a value of every axis; its runs are the seeds). Success rate: the "
+        "share of the runs that ended as an experiment (exit status 0 or 1) that reached the "
+        "goal, with its 95 %% Wilson interval in per cent. Figures: median [q1, q3] over the "
+        "cell's runs when it has %d or more, median [min, max] below; time to goal over the "
+        "runs that reached it; round trips, command loss, late commands and wall time are "
+        "medians. `-`: no run reported the figure." % st.MIN_FOR_IQR,
         "",
-        "| scenario | loss | qos | runs | failed | success rate | "
+        "| " + " | ".join(shown) + " | runs | failed | success rate [95 % CI] | "
         "time to goal [s] | max distortion | rtt p50 [us] | rtt p99 [us] | "
-        "command loss (measured) | commands missed | commands late | "
-        "wall time [s] |",
-        "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+        "command loss (measured) | commands missed | commands late | wall time [s] |",
+        "|" + "---|" * len(shown) + "---:|" * 11,
     ]
-    for sc in scenarios:
-        for loss in losses:
-            for q in qoses:
-                runs = cells.get((sc, loss, q))
-                if not runs:
-                    continue
-                s = cell_stats(runs)
-                success = ("-" if s["success"] is None else
-                           "%.0f %% (%d/%d)" % (100 * s["success"],
-                                                round(s["success"] * s["ended"]),
-                                                s["ended"]))
-                lines.append(
-                    "| %s | %s | %s | %d | %d | %s | %s | %s | %s | %s | %s "
-                    "| %s | %s | %s |" % (
-                        sc, fmt_loss(loss), q, s["runs"], s["failed"], success,
-                        fmt(s["time"], "%.1f"), fmt(s["distortion"], "%.4f"),
-                        fmt(s["rtt_p50"], "%.0f"), fmt(s["rtt_p99"], "%.0f"),
-                        fmt(s["cmd_loss"], "%.3f"), fmt(s["missed"], "%g"),
-                        fmt(s["late"], "%g"), fmt(s["wall"], "%.2f")))
+    numeric = {a: is_numeric_axis(rows, a) for a in shown}
+    cells = {}
+    for r in rows:
+        cells.setdefault(tuple(value_of(r, a, numeric[a]) for a in shown), []).append(r)
+    keys = sorted(cells, key=lambda k: [axis_values(rows, a).index(v) for a, v in zip(shown, k)])
+    for k in keys:
+        lines.append("| " + " | ".join(fmt_value(v) for v in k) + " | " +
+                     " | ".join(cell_row(cells[k])) + " |")
     with open(path, "w", encoding="utf-8") as f:
         f.write("\n".join(lines) + "\n")
 
@@ -250,59 +317,79 @@ def panels(n):
     return fig, flat[:n]
 
 
-def vs_loss(path, rows, scenarios, losses, qoses, metric, ylabel, title,
-            ylim=None):
-    """One panel per scenario, one line per QoS profile; metric(runs)."""
-    cells = group(rows)
-    fig, axes = panels(len(scenarios))
-    for ax, sc in zip(axes, scenarios):
-        drawn = False
-        for q in qoses:
-            xs, ys = [], []
-            for loss in losses:
-                runs = cells.get((sc, loss, q))
-                if not runs:
-                    continue
-                y = metric(runs)
-                if y is None:
-                    continue
-                xs.append(loss)
-                ys.append(y)
-            if xs:
-                ax.plot(xs, ys, label=q, linewidth=1.4, markersize=5,
-                        **QOS_STYLE.get(q, OTHER_STYLE))
-                drawn = True
+def style_for(label, k):
+    base = label.split(", ")[0]
+    if base in QOS_STYLE and k < 2:
+        return dict(QOS_STYLE[base])
+    cmap = plt.get_cmap("tab10")
+    markers = "o^sDv<>p*h"
+    return dict(color=cmap(k % 10), marker=markers[k % len(markers)], linestyle="-")
+
+
+def hue_label(row, hue_axes, numeric):
+    return ", ".join("%s %s" % (a, fmt_value(value_of(row, a, numeric[a])))
+                     if a != "qos" else fmt_value(value_of(row, a, numeric[a]))
+                     for a in hue_axes) or "all runs"
+
+
+def axis_plot(path, rows, axes, x, y, hue=None, style="bars", title=None):
+    """y against x, one panel per scenario, one line per value of the hue axes (hue, then every
+    other axis the sweep varies), so that no two cells are pooled."""
+    metric = metric_of(y)
+    y = METRIC_ALIASES.get(y, y)
+    scenarios = axis_values(rows, "scenario") or ["(no runs)"]
+    hue_axes = ([hue] if hue else []) + [a for a in varying(rows, axes)
+                                         if a not in (x, hue, "scenario")]
+    numeric = {a: is_numeric_axis(rows, a) for a in set(hue_axes) | {x}}
+    xs_all = axis_values(rows, x)
+    fig, panel_axes = panels(len(scenarios))
+    for ax, sc in zip(panel_axes, scenarios):
+        lines = {}
+        for r in rows:
+            if r.get("scenario") == sc:
+                lines.setdefault(hue_label(r, hue_axes, numeric), []).append(r)
+        labels = sorted(lines, key=lambda l: min(rows.index(r) for r in lines[l]))
+        for k, label in enumerate(labels):
+            pts = []
+            for xv in xs_all:
+                runs = [r for r in lines[label] if value_of(r, x, numeric[x]) == xv]
+                m = metric(runs) if runs else None
+                if m is not None:
+                    pts.append((xv if numeric[x] else xs_all.index(xv), m))
+            if not pts:
+                continue
+            px = [p[0] for p in pts]
+            mid = [p[1][0] for p in pts]
+            lo = [p[1][1] for p in pts]
+            hi = [p[1][2] for p in pts]
+            kw = style_for(label, k)
+            if style == "band":
+                ax.plot(px, mid, label=label, linewidth=1.4, markersize=4, **kw)
+                ax.fill_between(px, lo, hi, color=kw["color"], alpha=0.18, linewidth=0)
+            else:
+                ax.errorbar(px, mid, yerr=[[m - l for m, l in zip(mid, lo)],
+                                           [h - m for m, h in zip(mid, hi)]],
+                            label=label, linewidth=1.4, markersize=4, capsize=3, **kw)
         ax.set_title(sc, fontsize=10)
-        ax.set_xlabel("configured message loss (Bernoulli, fraction of messages)")
-        ax.set_ylabel(ylabel)
-        if losses:
-            ax.set_xlim(min(losses) - 0.02, max(losses) + 0.02)
-        if ylim:
-            ax.set_ylim(*ylim)
+        ax.set_xlabel(x)
+        if not numeric[x]:
+            ax.set_xticks(range(len(xs_all)))
+            ax.set_xticklabels([fmt_value(v) for v in xs_all])
+        ax.set_ylabel(METRIC_LABELS.get(y, y))
+        if y == "success_rate":
+            ax.set_ylim(-5, 105)
         ax.grid(True, linewidth=0.4, alpha=0.6)
-        if drawn:
-            ax.legend(title="QoS", fontsize=8, title_fontsize=8)
+        if ax.lines or ax.collections:
+            ax.legend(fontsize=7)
         else:
             ax.text(0.5, 0.5, "no data", ha="center", va="center",
                     transform=ax.transAxes, color="#777777")
-    fig.suptitle(title, fontsize=12)
+    fig.suptitle(title or "%s against %s (median and %s)" % (
+        y, x, "95 % Wilson interval" if y == "success_rate"
+        else "IQR, or min-max below %d runs" % st.MIN_FOR_IQR), fontsize=11)
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
-
-
-def success_metric(runs):
-    ok = [r for r in runs if ended(r)]
-    return (100.0 * sum(1 for r in ok if succeeded(r)) / len(ok)) if ok else None
-
-
-def time_metric(runs):
-    return median([num(r, "sim_time_s") for r in runs if succeeded(r)])
-
-
-def distortion_metric(runs):
-    return median([num(r, "max_distortion") for r in runs if ended(r)])
-
 
 def rtt_cdf(path, out_dir, rows, losses, qoses):
     fig, axes = panels(max(1, len(qoses)))
@@ -357,54 +444,98 @@ def rtt_cdf(path, out_dir, rows, losses, qoses):
 # --------------------------------------------------------------------------
 
 
-def main(argv=None):
+def parse_args(argv):
     ap = argparse.ArgumentParser(prog=PROG,
                                  description="Summarise and plot a herd sweep.")
     ap.add_argument("dir", metavar="DIR", help="the sweep directory "
                     "(holding results.csv and runs/)")
-    args = ap.parse_args(argv)
+    ap.add_argument("--x", help="the axis on the x axis (loss, delay_ms, strategy, "
+                    "sheepdog.speed ...): draw only this plot")
+    ap.add_argument("--y", default="time_to_goal", help="the metric: time_to_goal, "
+                    "success_rate, or a numeric column of results.csv (default time_to_goal)")
+    ap.add_argument("--hue", help="one line per value of this axis")
+    ap.add_argument("--style", choices=("bars", "band"), default="bars",
+                    help="spread as error bars (default) or bands")
+    ap.add_argument("--where", action="append", default=[], metavar="AXIS=VALUE",
+                    help="only the runs with this value of this axis (repeatable)")
+    ap.add_argument("--out", help="the PNG file (default DIR/<y>_vs_<x>.png)")
+    return ap.parse_args(argv)
+
+
+def select(rows, axes, wheres):
+    """The rows matching every AXIS=VALUE (numbers compared as numbers)."""
+    for w in wheres:
+        axis, sep, value = w.partition("=")
+        if not sep or axis not in axes:
+            raise InputError("--where: expected AXIS=VALUE with one of this sweep's axes (%s), got '%s'"
+                             % (", ".join(axes), w))
+        try:
+            x = float(value)
+            rows = [r for r in rows if num(r, axis) == x or (r.get(axis) or "").strip() == value]
+        except ValueError:
+            rows = [r for r in rows if (r.get(axis) or "").strip() == value]
+        if not rows:
+            raise InputError("--where %s: no run has this value" % w)
+    return rows
+
+
+def check_choice(rows, fieldnames, axes, args):
+    if args.x not in axes:
+        raise InputError("--x: unknown axis '%s' (this sweep's axes: %s)" % (args.x, ", ".join(axes)))
+    if args.hue and args.hue not in axes:
+        raise InputError("--hue: unknown axis '%s' (this sweep's axes: %s)" % (args.hue, ", ".join(axes)))
+    y = METRIC_ALIASES.get(args.y, args.y)
+    if y not in ("time_to_goal", "success_rate") and y not in fieldnames:
+        raise InputError("--y: unknown metric '%s' (time_to_goal, success_rate, or a column of "
+                         "results.csv)" % args.y)
+
+
+def draw_all(out, rows, axes):
+    written = [os.path.join(out, "table.md")]
+    write_table(written[0], rows, axes)
+    numeric_axes = ["loss"] + [a for a in varying(rows, axes)
+                               if a != "loss" and is_numeric_axis(rows, a)]
+    for x in numeric_axes:
+        for name, y in (("success", "success_rate"), ("time", "time_to_goal"),
+                        ("distortion", "max_distortion")):
+            p = os.path.join(out, "%s_vs_%s.png" % (name, x))
+            axis_plot(p, rows, axes, x, y, hue="qos" if "qos" in axes else None)
+            written.append(p)
+    losses = sorted(set(r["_loss"] for r in rows))
+    qoses = axis_values(rows, "qos") if rows else []
+    p = os.path.join(out, "rtt_cdf.png")
+    rtt_cdf(p, out, rows, losses, qoses)
+    written.append(p)
+    return written
+
+
+def main(argv=None):
+    args = parse_args(argv)
     out = args.dir
     try:
         if not os.path.isdir(out):
             raise InputError("missing sweep directory: %s" % out)
-        rows = load_results(os.path.join(out, "results.csv"))
+        path = os.path.join(out, "results.csv")
+        rows = load_results(path)
+        with open(path, newline="", encoding="utf-8") as f:
+            fieldnames = next(csv.reader(f))
+        axes = axis_columns(fieldnames)
+        if args.x:
+            check_choice(rows, fieldnames, axes, args)
+            rows = select(rows, axes, args.where)
     except InputError as e:
         print("%s: %s" % (PROG, e), file=sys.stderr)
         return 2
-
-    scenarios = []
-    for r in rows:
-        if r["scenario"] not in scenarios:
-            scenarios.append(r["scenario"])
-    losses = sorted(set(r["_loss"] for r in rows))
-    qoses = ordered(set(r["qos"] for r in rows), ("reliable", "best_effort"))
-    if not scenarios:
+    if not rows:
         print("%s: warning: %s has no runs; the plots are empty"
               % (PROG, os.path.join(out, "results.csv")), file=sys.stderr)
-        scenarios = ["(no runs)"]
-
-    table = os.path.join(out, "table.md")
-    write_table(table, rows, scenarios, losses, qoses)
-    written = [table]
-
-    p = os.path.join(out, "success_vs_loss.png")
-    vs_loss(p, rows, scenarios, losses, qoses, success_metric,
-            "runs that reached the goal [%]",
-            "Success rate against message loss", ylim=(-5, 105))
-    written.append(p)
-    p = os.path.join(out, "time_vs_loss.png")
-    vs_loss(p, rows, scenarios, losses, qoses, time_metric,
-            "simulated time to goal [s] (median)",
-            "Time to goal against message loss (successful runs)")
-    written.append(p)
-    p = os.path.join(out, "distortion_vs_loss.png")
-    vs_loss(p, rows, scenarios, losses, qoses, distortion_metric,
-            "max edge distortion |d - d*| / d* (median)",
-            "Formation distortion against message loss")
-    written.append(p)
-    p = os.path.join(out, "rtt_cdf.png")
-    rtt_cdf(p, out, rows, losses, qoses)
-    written.append(p)
+    if args.x:
+        y = METRIC_ALIASES.get(args.y, args.y)
+        p = args.out or os.path.join(out, "%s_vs_%s.png" % (y, args.x))
+        axis_plot(p, rows, axes, args.x, args.y, hue=args.hue, style=args.style)
+        written = [p]
+    else:
+        written = draw_all(out, rows, axes)
     for w in written:
         print(w)
     return 0

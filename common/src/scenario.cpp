@@ -293,6 +293,27 @@ std::string with_dog_strategy(const std::string& yaml_text, const std::string& s
   return std::string(out.c_str()) + "\n";
 }
 
+std::string with_scenario_values(const std::string& yaml_text, const std::string& source,
+                                 const std::vector<std::pair<std::string, std::string>>& values) {
+  YAML::Node top = load_document(yaml_text, source);
+  if (!top.IsMap()) throw ScenarioError(source, "(file)", "expected a map holding a scenario");
+  for (const auto& [path, value] : values) {
+    YAML::Node node = top;  // YAML::Node is a handle: reset() moves it down without touching the tree
+    std::size_t start = 0;
+    for (std::size_t dot = path.find('.'); dot != std::string::npos; dot = path.find('.', start)) {
+      const std::string key = path.substr(start, dot - start);
+      if (!node[key]) node[key] = YAML::Node(YAML::NodeType::Map);
+      if (!node[key].IsMap()) throw ScenarioError(source, path.substr(0, dot), "expected a map");
+      node.reset(node[key]);
+      start = dot + 1;
+    }
+    node[path.substr(start)] = YAML::Load(value);
+  }
+  YAML::Emitter out;
+  out << top;
+  return std::string(out.c_str()) + "\n";
+}
+
 Scenario load_scenario(const std::string& path) { return build_scenario(load_scenario_file(path)); }
 
 }  // namespace herd

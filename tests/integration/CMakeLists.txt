@@ -38,6 +38,13 @@ add_test(NAME sweep_smoke
                  ${CMAKE_BINARY_DIR}/test-runs/sweep)
 set_tests_properties(sweep_smoke PROPERTIES LABELS integration TIMEOUT 900 RUN_SERIAL TRUE)
 
+# herd sweep over delay_ms (simulated time) x strategy x 2 seeds, in process: a column per axis,
+# cells that must differ do, max_time acts, plot_sweep.py draws any axis against any metric.
+add_test(NAME sweep_axes
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_axes_test.sh $<TARGET_FILE:herd> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_BINARY_DIR}/test-runs/sweep_axes)
+set_tests_properties(sweep_axes PROPERTIES LABELS integration TIMEOUT 300)
+
 # herd run into a 60 kB tmpfs, in process and over DDS: exit 3 naming the file, never 0.
 # Needs root and mount; skipped (77) otherwise.
 add_test(NAME disk_full

@@ -109,6 +109,12 @@ Scenario build_scenario(ScenarioDef def);
 /// Throws ScenarioError for text that is not a scenario map.
 std::string with_dog_strategy(const std::string& yaml_text, const std::string& source, const std::string& strategy);
 
+/// The scenario's text with each dotted key path set to a value given as YAML text
+/// (`{"sheepdog.speed", "1.5"}`); a missing section is added. Throws ScenarioError for text that
+/// is not a scenario map, or a path through a value that is not a map.
+std::string with_scenario_values(const std::string& yaml_text, const std::string& source,
+                                 const std::vector<std::pair<std::string, std::string>>& values);
+
 /// load_scenario_file + build_scenario.
 Scenario load_scenario(const std::string& path);
 
