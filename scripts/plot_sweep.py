@@ -363,6 +363,8 @@ def axis_plot(path, rows, axes, x, y, hue=None, style="bars", title=None):
             lo = [p[1][1] for p in pts]
             hi = [p[1][2] for p in pts]
             kw = style_for(label, k)
+            if not numeric[x]:
+                kw["linestyle"] = "none"  # names on the x axis: no line between them
             if style == "band":
                 ax.plot(px, mid, label=label, linewidth=1.4, markersize=4, **kw)
                 ax.fill_between(px, lo, hi, color=kw["color"], alpha=0.18, linewidth=0)
@@ -384,9 +386,9 @@ def axis_plot(path, rows, axes, x, y, hue=None, style="bars", title=None):
         else:
             ax.text(0.5, 0.5, "no data", ha="center", va="center",
                     transform=ax.transAxes, color="#777777")
-    fig.suptitle(title or "%s against %s (median and %s)" % (
+    fig.suptitle(title or "%s against %s\n(median and %s)" % (
         y, x, "95 % Wilson interval" if y == "success_rate"
-        else "IQR, or min-max below %d runs" % st.MIN_FOR_IQR), fontsize=11)
+        else "IQR, or min-max below %d runs" % st.MIN_FOR_IQR), fontsize=10)
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
