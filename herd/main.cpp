@@ -84,7 +84,7 @@ CLI::App* add_keys(CLI::App& app, cli::KeysOptions& keys) {
 }
 
 CLI::App* add_sweep(CLI::App& app, cli::SweepOptions& sweep) {
-  auto* sweep_cmd = app.add_subcommand("sweep", "run a grid of experiments (scenario x loss x QoS x seed), compare them");
+  auto* sweep_cmd = app.add_subcommand("sweep", "run a grid of experiments (scenario x faults x QoS x mode x strategy x scenario values x seed), compare them");
   sweep_cmd->add_option("spec", sweep.spec, "sweep YAML file")->required();
   sweep_cmd->add_option("--out", sweep.out_dir, "sweep directory (default: runs/<name>-<timestamp>/)");
   sweep_cmd->add_option("--domain-base", sweep.domain_base, "lowest DDS domain of the runs: each takes the lowest one from here that no running run holds")

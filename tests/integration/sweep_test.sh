@@ -31,7 +31,7 @@ if [ -f "$results" ]; then
   bad=$(tail -n +2 "$results" | awk -F, '$5 != 0 && $5 != 1' | wc -l)
   [ "$bad" -eq 0 ] || fail "$bad runs ended with a status other than 0 or 1"
   for cell in loss0-reliable loss0-best_effort loss0.3-reliable loss0.3-best_effort; do
-    grep -q "^open_field,[0-9.]*,.*runs/open_field-$cell-s1\$" "$results" || fail "no row for open_field-$cell-s1"
+    grep -q "^open_field,[0-9.]*,.*,runs/open_field-$cell-s1," "$results" || fail "no row for open_field-$cell-s1"
   done
 else
   fail "no results.csv"
