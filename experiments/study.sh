@@ -12,7 +12,7 @@ mkdir -p "$img"
 say() { echo "+ $*" >&2; "$@"; }
 
 start=$(date +%s.%N)
-say "$herd" sweep experiments/study.yaml --out "$out"
+say "$herd" sweep experiments/study.yaml --out "$out" --jobs "${JOBS:-2}"
 end=$(date +%s.%N)
 echo "study: $(($(wc -l < "$out/results.csv") - 1)) runs, wall time $(echo "$end - $start" | bc) s" >&2
 
