@@ -369,8 +369,9 @@ def axis_plot(path, rows, axes, x, y, hue=None, style="bars", title=None):
                 ax.plot(px, mid, label=label, linewidth=1.4, markersize=4, **kw)
                 ax.fill_between(px, lo, hi, color=kw["color"], alpha=0.18, linewidth=0)
             else:
-                ax.errorbar(px, mid, yerr=[[m - l for m, l in zip(mid, lo)],
-                                           [h - m for m, h in zip(mid, hi)]],
+                # max(0, ...): a Wilson bound at 100 % lies a rounding error below it
+                ax.errorbar(px, mid, yerr=[[max(0.0, m - l) for m, l in zip(mid, lo)],
+                                           [max(0.0, h - m) for m, h in zip(mid, hi)]],
                             label=label, linewidth=1.4, markersize=4, capsize=3, **kw)
         ax.set_title(sc, fontsize=10)
         ax.set_xlabel(x)
