@@ -8,6 +8,7 @@ add_library(herd_core STATIC
   src/sheepdog_controller.cpp
   src/sheep_controller.cpp
   src/strategy_registry.cpp
+  src/routed_field.cpp
   src/routed_geometry.cpp
   src/routed_route.cpp
   src/routed_strategy.cpp

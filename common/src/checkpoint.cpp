@@ -93,9 +93,9 @@ class Node {
 
 Phase phase_named(const Node& n) {
   const std::string name = n.text();
-  for (Phase p : {Phase::Positioning, Phase::Pushing, Phase::Done, Phase::Stalled})
+  for (Phase p : {Phase::Positioning, Phase::Pushing, Phase::Done, Phase::Stalled, Phase::Blocked})
     if (name == to_string(p)) return p;
-  n.fail("unknown phase '" + name + "' (expected positioning, pushing, done or stalled)");
+  n.fail("unknown phase '" + name + "' (expected positioning, pushing, done, stalled or blocked)");
 }
 
 }  // namespace

@@ -64,7 +64,7 @@ LocalRunResult run_local(const Scenario& scenario, const LocalRunHooks& hooks) {
   }
   result.end = *end;
   result.reached_goal = *end == RunEnd::GoalReached;
-  result.stalled = *end == RunEnd::Stalled;
+  result.stalled = *end == RunEnd::Stalled || *end == RunEnd::Blocked;
   result.sim_time_s = world.t();
   result.ticks = world.tick();
   if (hooks.at_end) hooks.at_end(engine, *end);

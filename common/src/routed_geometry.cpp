@@ -30,31 +30,69 @@ double free_distance(const GridMap& map, const Vec2& p) {
 }
 
 namespace {
-// Moving c_F a little along d must keep it on white cells (or, off them already, not bring it nearer
-// to anything): the formation's disc then stays clear of obstacles.
-bool formation_can_move(const GridMap& map, const Vec2& c_F, const Vec2& d) {
-  const Vec2 ahead = c_F + 0.3 * d;
-  const auto cell = map.cell_of(ahead);
-  if (cell && map.is_white(*cell)) return true;
-  return free_distance(map, ahead) > free_distance(map, c_F) + 0.05;
+// How much the potential falls when c_F moves a step along d; <= 0 when it does not, or when the
+// formation would pass where the potential is infinite on the way.
+double gain_along(const PushInputs& in, const Vec2& d, double step, double sheep_margin) {
+  // The disc about c_F is the formation's shape only roughly (it turns, it stretches): its sheep
+  // themselves must stay clear, or get no nearer to what they are close to already.
+  if (in.sheep)
+    for (const Vec2& q : *in.sheep) {
+      const double now = free_distance(in.map, q), then = free_distance(in.map, q + step * d);
+      if (then < sheep_margin && then < now) return 0.0;
+    }
+  const double here = in.field.potential(in.c_F);
+  const double mid = in.field.potential(in.c_F + 0.5 * step * d);
+  const double ahead = in.field.potential(in.c_F + step * d);
+  if (!std::isfinite(mid) || !std::isfinite(ahead)) return 0.0;
+  return std::isfinite(here) ? here - ahead : 1.0;
+}
+
+// The nearest point to c_F - r_max d (r_max down to r_min in 5 cm steps) that the dog can stand on.
+std::optional<Vec2> standing_point(const PushInputs& in, const Vec2& d, double r_max, double r_min, double clearance) {
+  for (double r = r_max; r >= r_min - 1e-9; r -= 0.05) {
+    const Vec2 q = in.c_F - r * d;
+    if (free_distance(in.map, q) >= clearance) return q;
+  }
+  return std::nullopt;
+}
+
+// A candidate push along d: radial, steered (the push in force, slightly turned) or, with
+// `any_point`, from any point the dog can reach around the formation. Score: the gain, halved for
+// a non-radial approach, with a bonus for keeping the push in force (no flip-flop between sides).
+std::optional<PushChoice> candidate(const PushInputs& in, const RoutedParams& p, const Vec2& d, double gain,
+                                    bool any_point) {
+  const double r_push = p.push_factor * in.R_F, r_min = in.R_F + p.gap;
+  const auto point = standing_point(in, d, r_push, r_min, p.clearance);
+  if (!point) return std::nullopt;
+  PushChoice c{*point, d, in.c_F - (2.0 * in.R_F + p.stage_margin) * d, false, gain};
+  const bool steered = in.current && d.dot(*in.current) >= std::cos(p.steer_deg * kPi / 180.0);
+  c.radial = steered || (in.outside && in.outside->reaches(in.map, c.staging) &&
+                         segment_free(in.map, c.staging, c.point, p.clearance, in.c_F, 0.0));
+  if (!c.radial && !(any_point && in.around && in.around->reaches(in.map, c.point))) return std::nullopt;
+  if (!c.radial) c.gain *= 0.5;
+  if (in.current && d.dot(*in.current) >= std::cos(15.0 * kPi / 180.0)) c.gain += 0.15 * p.push_step;
+  return c;
 }
 }  // namespace
 
-std::optional<PushChoice> choose_push_point(const GridMap& map, const Vec2& c_F, const Vec2& u, double R_F,
-                                            const RoutedParams& p) {
-  const double r_max = p.push_factor * R_F, r_min = R_F + p.gap;
-  const int turns = static_cast<int>(std::floor(p.max_turn_deg / 10.0 + 1e-9));
-  for (int k = 0; k <= 2 * turns; ++k) {
-    // 0, +10, -10, +20, -20, ... degrees: the smallest turn that works.
-    const double deg = (k == 0) ? 0.0 : ((k % 2) ? 10.0 : -10.0) * ((k + 1) / 2);
-    const Vec2 d = rotate(u, deg * kPi / 180.0);
-    if (!formation_can_move(map, c_F, d)) continue;
-    for (double r = r_max; r >= r_min - 1e-9; r -= 0.05) {
-      const Vec2 point = c_F - r * d;
-      if (free_distance(map, point) >= p.clearance) return PushChoice{point, d, deg};
+std::optional<PushChoice> choose_push_point(const PushInputs& in, const RoutedParams& p) {
+  std::optional<PushChoice> best;
+  for (int pass = 0; pass < 2 && !best; ++pass) {
+    for (int k = 0; k < 36; ++k) {
+      const Vec2 d = rotate({1.0, 0.0}, k * 10.0 * kPi / 180.0);
+      const double gain = gain_along(in, d, p.push_step, p.sheep_margin);
+      if (gain <= 1e-6) continue;
+      const auto c = candidate(in, p, d, gain, /*any_point=*/pass == 1);
+      if (c && (!best || c->gain > best->gain + 1e-12)) best = c;
+    }
+    // The push in force, exactly, beside the 10-degree grid: it must not be lost between two cells.
+    if (in.current) {
+      const double gain = gain_along(in, *in.current, p.push_step, p.sheep_margin);
+      const auto c = gain > 1e-6 ? candidate(in, p, *in.current, gain, pass == 1) : std::nullopt;
+      if (c && (!best || c->gain > best->gain + 1e-12)) best = c;
     }
   }
-  return std::nullopt;
+  return best;
 }
 
 bool segment_free(const GridMap& map, const Vec2& a, const Vec2& b, double clearance, const Vec2& c,

@@ -12,6 +12,7 @@ const char* to_string(Phase p) {
     case Phase::Pushing: return "pushing";
     case Phase::Done: return "done";
     case Phase::Stalled: return "stalled";
+    case Phase::Blocked: return "blocked";
   }
   return "?";
 }
@@ -88,6 +89,7 @@ SheepdogStep SheepdogController::step(const Vec2& p_s, const Vec2& c_F, double t
       break;
     case Phase::Done:
     case Phase::Stalled:
+    case Phase::Blocked:
       out.v = Vec2::Zero();
       break;
   }

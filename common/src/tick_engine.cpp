@@ -14,6 +14,7 @@ const char* end_reason(RunEnd end) {
     case RunEnd::GoalReached: return "goal reached";
     case RunEnd::Stalled: return "the sheepdog stalled";
     case RunEnd::MaxTime: return "max_time reached";
+    case RunEnd::Blocked: return "the formation cannot be pushed on";
   }
   return "?";
 }
@@ -55,6 +56,7 @@ std::optional<RunEnd> TickEngine::close_tick() {
   if (recorder_) recorder_->row(world_, phase_, waypoint_);
   if (phase_ == Phase::Done) return RunEnd::GoalReached;
   if (phase_ == Phase::Stalled) return RunEnd::Stalled;
+  if (phase_ == Phase::Blocked) return RunEnd::Blocked;
   return std::nullopt;
 }
 

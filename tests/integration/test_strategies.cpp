@@ -39,6 +39,40 @@ TEST(Strategies, RoutedGoesAroundAWallOnTheDogsStraightLineWherePaperDoesNot) {
   expect_clean_goal(routed);
 }
 
+// The formation in a corner, its way out along the bottom wall: the paper's pbar lies outside the
+// arena (it stalls); routed pushes it out of the corner from the pocket, then along the wall.
+TEST(Strategies, RoutedBringsAFormationOutOfACornerAndAlongAWallWherePaperStalls) {
+  const std::string map = "tests/resources/strategies/corner_wall.yaml";
+  const auto paper = run_with(map, "paper", 0, fresh_dir("corner_paper"), 1, /*in_process=*/true);
+  EXPECT_FALSE(paper["reached_goal"].get<bool>());
+  EXPECT_EQ(paper["end_reason"].get<std::string>(), "the sheepdog stalled");
+  const std::string dir = fresh_dir("corner_routed");
+  const auto routed = run_with(map, "routed", 195, dir, 0);
+  expect_clean_goal(routed);
+  // Along the wall: c_F stays low on its way to the goal, never pushed up into the open.
+  const std::string rows = read_file(dir + "/trajectory.csv");
+  double highest = 0.0;
+  std::size_t at = rows.find('\n') + 1;
+  while (at < rows.size()) {
+    const std::size_t comma = rows.find(',', rows.find(',', at) + 1);
+    highest = std::max(highest, std::stod(rows.substr(comma + 1)));
+    at = rows.find('\n', at) + 1;
+    if (at == 0) break;
+  }
+  EXPECT_LT(highest, 3.0) << "c_F left the wall";
+}
+
+// A dead end that herd check accepts: the dog cannot get behind the formation, so no push moves it
+// towards the goal. routed ends the run early with its own end_reason, not at max_time.
+TEST(Strategies, RoutedEndsEarlyWhenTheFormationCannotBePushedOn) {
+  const std::string dir = fresh_dir("dead_end_routed");
+  const auto s = run_with("tests/resources/strategies/dead_end.yaml", "routed", 196, dir, 1);
+  EXPECT_FALSE(s["reached_goal"].get<bool>());
+  EXPECT_EQ(s["end_reason"].get<std::string>(), "the formation cannot be pushed on");
+  EXPECT_LT(s["sim_time_s"].get<double>(), 20.0);  // max_time is 120 s
+  EXPECT_NE(read_file(dir + "/events.log").find("blocked: no push the sheepdog can make"), std::string::npos);
+}
+
 TEST(Strategies, RoutedRunsTheShippedScenariosOverDds) {
   for (const char* name : {"open_field", "leader_follower"}) {
     const auto s = run_with(std::string("scenarios/") + name + ".yaml", "routed", 172, fresh_dir(std::string("routed_") + name), 0);

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 
 namespace herd {
 namespace {
@@ -27,42 +28,88 @@ TEST(RoutedGeometry, FreeDistanceCountsTheArenaEdgesAndObstacles) {
   EXPECT_LE(free_distance(map, {-1.0, 4.5}), 0.0);
 }
 
-TEST(RoutedGeometry, InTheOpenThePushingPointIsStraightBehind) {
+// A push chosen for c_F with the dog at p_s, the goal at `goal`: the reach computed as the strategy does.
+struct Pick {
+  FormationField field;
+  DogReach outside, around;
+  std::optional<PushChoice> choice;
+  Pick(const GridMap& map, const Vec2& goal, const Vec2& c_F, const Vec2& p_s, double R_F = 0.8)
+      : field(map, goal, R_F),
+        outside(map, field.cell_free(), p_s, c_F, 2.0 * R_F + 0.05, kP.clearance),
+        around(map, field.cell_free(), p_s, c_F, R_F + kP.gap, kP.clearance) {
+    choice = choose_push_point({map, field, c_F, p_s, R_F, &outside, &around, nullptr}, kP);
+  }
+};
+
+TEST(RoutedGeometry, InTheOpenThePushIsStraightAtTheGoalFromBehind) {
   const GridMap map = open_map();
-  const auto c = choose_push_point(map, {10.0, 10.0}, {1.0, 0.0}, 0.8, kP);
-  ASSERT_TRUE(c);
-  test_support::expect_vec(c->point, 10.0 - kP.push_factor * 0.8, 10.0, 1e-9);
-  EXPECT_EQ(c->turn_deg, 0.0);
+  const Pick pick(map, {18.0, 10.0}, {10.0, 10.0}, {4.0, 12.0});
+  ASSERT_TRUE(pick.choice);
+  test_support::expect_vec(pick.choice->direction, 1.0, 0.0, 1e-9);
+  test_support::expect_vec(pick.choice->point, 10.0 - kP.push_factor * 0.8, 10.0, 1e-9);
+  EXPECT_TRUE(pick.choice->radial);
+  test_support::expect_vec(pick.choice->staging, 10.0 - 1.6 - kP.stage_margin, 10.0, 1e-9);
 }
 
-TEST(RoutedGeometry, AgainstAWallThePushingPointSlidesTheFormationAlongIt) {
-  // c_F 0.9 m above the bottom wall, the path straight up and away: straight behind is outside the
-  // arena, so the push turns until the dog stands inside it, and c_F still gains height.
-  const GridMap map = open_map();
-  const auto c = choose_push_point(map, {10.0, 0.9}, {0.0, 1.0}, 0.8, kP);
-  ASSERT_TRUE(c);
-  EXPECT_GE(free_distance(map, c->point), kP.clearance);
-  EXPECT_GT(std::abs(c->turn_deg), 0.0);
-  EXPECT_LE(std::abs(c->turn_deg), kP.max_turn_deg);
-  EXPECT_GT(c->direction.y(), 0.0);
-  EXPECT_GE((c->point - Vec2(10.0, 0.9)).norm(), 0.8 + kP.gap - 1e-9);
-  EXPECT_LT((c->point - Vec2(10.0, 0.9)).norm(), 2.0 * 0.8);  // within the sheep's sensing radius
+TEST(RoutedGeometry, TheFieldLeadsAroundAnObstacleAndOutOfAWall) {
+  const GridMap map({0.0, 0.0, 20.0, 20.0}, {{9.0, 0.0, 1.0, 15.0}}, 0.8);
+  const FormationField field(map, {15.0, 5.0}, 0.8);
+  EXPECT_GT(field.potential({5.0, 5.0}), 10.0 + 2.0 * 10.0 - 1.0);  // up, over the wall's end and down
+  EXPECT_TRUE(field.fits({5.0, 5.0}));
+  EXPECT_FALSE(field.fits({5.0, 0.5}));  // the disc overlaps the arena's edge
+  // Pressed into the edge: the potential is above any distance and falls as the disc gets clear.
+  EXPECT_GT(field.potential({5.0, 0.5}), field.potential({5.0, 5.0}));
+  EXPECT_GT(field.potential({5.0, 0.5}), field.potential({5.0, 0.7}));
+  EXPECT_FALSE(std::isfinite(field.potential({9.5, 5.0})));
 }
 
-TEST(RoutedGeometry, InACornerThePushingPointIsInsideTheArenaAndMovesTheFormationOut) {
+TEST(RoutedGeometry, AlongAWallThePushIsRadialFromBehindAlongIt) {
+  // c_F 0.9 m above the bottom wall, the goal far along it: the dog comes in behind, at the same height.
   const GridMap map = open_map();
-  const Vec2 c_F(1.1, 1.1);
-  const auto c = choose_push_point(map, c_F, unit(Vec2(1.0, 1.0)), 0.8, kP);
-  ASSERT_TRUE(c);
-  EXPECT_GE(free_distance(map, c->point), kP.clearance);
-  EXPECT_GT(c->direction.x() + c->direction.y(), 0.0);
-  EXPECT_LT((c->point - c_F).norm(), 2.0 * 0.8);
+  const Pick pick(map, {18.0, 1.0}, {5.0, 0.9}, {2.0, 6.0});
+  ASSERT_TRUE(pick.choice);
+  EXPECT_TRUE(pick.choice->radial);
+  EXPECT_GT(pick.choice->direction.x(), 0.95);
+  EXPECT_GE(free_distance(map, pick.choice->staging), kP.clearance);
 }
 
-TEST(RoutedGeometry, NoPushingPointWhenEveryDirectionRunsIntoAWall) {
-  // Wanted direction straight into the wall the formation already touches: nothing within 80 degrees moves it.
+TEST(RoutedGeometry, AgainstAWallWithTheGoalAwayFromItThePushTurnsUntilTheDogFits) {
+  // Straight behind is outside the arena: the push turns until its staging point is inside, and c_F
+  // still gains height.
   const GridMap map = open_map();
-  EXPECT_FALSE(choose_push_point(map, {10.0, 0.85}, {0.0, -1.0}, 0.8, kP));
+  const Pick pick(map, {10.0, 18.0}, {10.0, 0.9}, {3.0, 5.0});
+  ASSERT_TRUE(pick.choice);
+  EXPECT_TRUE(pick.choice->radial);
+  EXPECT_GT(pick.choice->direction.y(), 0.0);
+  EXPECT_GE(free_distance(map, pick.choice->point), kP.clearance);
+  EXPECT_GE(free_distance(map, pick.choice->staging), kP.clearance);
+  EXPECT_LT((pick.choice->point - Vec2(10.0, 0.9)).norm(), 2.0 * 0.8);  // within the sensing radius
+}
+
+TEST(RoutedGeometry, InACornerThePushIsFromThePocketOutOfIt) {
+  // No staging point behind c_F lies in the arena for a push that gains: the dog pushes from the
+  // pocket between the formation and the corner, out of the corner.
+  const GridMap map = open_map();
+  const Vec2 c_F(1.2, 1.2);
+  const Pick pick(map, {18.0, 18.0}, c_F, {6.0, 6.0});
+  ASSERT_TRUE(pick.choice);
+  EXPECT_FALSE(pick.choice->radial);
+  EXPECT_GE(free_distance(map, pick.choice->point), kP.clearance);
+  EXPECT_GT(pick.choice->direction.x(), 0.0);
+  EXPECT_GT(pick.choice->direction.y(), 0.0);
+  EXPECT_LT((pick.choice->point - c_F).norm(), 2.0 * 0.8);
+}
+
+TEST(RoutedGeometry, NoPushWhenTheDogCannotGetBehindTheFormation) {
+  // A dead-end corridor just wide enough for the formation, c_F near its closed end, the goal out
+  // of its open end: the only pushes that gain start in the pocket behind c_F, which the dog cannot
+  // reach past the formation.
+  const GridMap map({0.0, 0.0, 14.0, 8.0}, {{0.0, 0.0, 8.0, 2.1}, {0.0, 3.9, 8.0, 4.1}}, 0.8);
+  const Pick pick(map, {11.0, 5.0}, {1.0, 3.0}, {6.0, 3.0});
+  EXPECT_FALSE(pick.choice);
+  // With the dog already in the pocket the same push exists.
+  const Pick inside(map, {11.0, 5.0}, {1.0, 3.0}, {0.15, 3.0});
+  EXPECT_TRUE(inside.choice);
 }
 
 double route_length(const std::vector<Vec2>& r, const Vec2& from) {

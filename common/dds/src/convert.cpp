@@ -59,7 +59,7 @@ msg::Phase to_msg(herd::Phase p) { return static_cast<msg::Phase>(static_cast<in
 // A phase this herd does not know is a sheepdog that cannot go on.
 herd::Phase from_msg(msg::Phase p) {
   const int k = static_cast<int>(p);
-  return k >= 0 && k <= static_cast<int>(herd::Phase::Stalled) ? static_cast<herd::Phase>(k) : herd::Phase::Stalled;
+  return k >= 0 && k <= static_cast<int>(herd::Phase::Blocked) ? static_cast<herd::Phase>(k) : herd::Phase::Stalled;
 }
 
 const char* to_string(msg::FaultKind k) {

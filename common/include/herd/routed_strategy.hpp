@@ -2,8 +2,11 @@
 #pragma once
 
 #include "herd/grid_map.hpp"
+#include "herd/routed_field.hpp"
 #include "herd/routed_geometry.hpp"
 #include "herd/sheepdog_strategy.hpp"
+
+#include <optional>
 
 namespace herd {
 
@@ -20,31 +23,41 @@ class RoutedStrategy : public SheepdogStrategy {
   std::size_t waypoint() const override { return segment_ + 1; }
   const SheepdogConfig& config() const override { return config_; }
 
-  /// The direction c_F should move in now: along the current segment, pulled back onto it.
-  Vec2 wanted_direction(const Vec2& c_F) const;
+  /// The formation's potential (distance to the goal where its disc fits), which every push descends.
+  const FormationField& field() const { return field_; }
   /// The path pushed along: waypoints with the goal in place of the last one.
   const std::vector<Vec2>& path() const { return path_; }
 
  private:
   void advance(const Vec2& c_F, SheepdogStep& out);
-  bool stalled(const Vec2& c_F, bool have_point, double t, SheepdogStep& out);
+  std::optional<Phase> ended(const Vec2& c_F, bool have_push, double t, SheepdogStep& out);
+  void refresh_reach(const Vec2& p_s, const Vec2& c_F, double t);
+  Vec2 drive(const Vec2& p_s, const Vec2& c_F, const PushChoice& push, double t, SheepdogStep& out);
   Vec2 position(const Vec2& p_s, const Vec2& c_F, const Vec2& target, double t);
-  double remaining(const Vec2& c_F) const;
-  double push_speed() const;
+  double push_speed(double r, double t) const;
 
   SheepdogConfig config_;
   const GridMap& map_;
   RoutedParams p_;
+  FormationField field_;
   std::vector<Vec2> path_;
-  std::size_t segment_ = 0;  // pushing from path_[segment_] towards path_[segment_ + 1]
+  std::size_t segment_ = 0;  // the waypoint reported is path_[segment_ + 1]
   Phase phase_ = Phase::Positioning;
   std::vector<Vec2> route_;  // the dog's current A* route, target last
   double planned_at_ = -1.0;
   Vec2 planned_for_{0.0, 0.0};
+  DogReach outside_, around_;  // where the dog can go outside the sensing disc / the formation's disc
+  double reached_at_ = -1.0;
+  Vec2 reached_for_{0.0, 0.0};
+  bool pushing_ = false;
+  Vec2 push_dir_{0.0, 0.0};    // the push in force while pushing_
+  double pushed_at_ = 0.0;     // when push_dir_ was last set
+  double push_began_ = 0.0;    // when the push in force began
   double blocked_since_ = -1.0;
-  double best_remaining_ = 0.0;
+  double best_potential_ = 0.0;
   double best_at_ = 0.0;
   double distortion_ = 0.0;  // of the positions last observed
+  std::vector<Vec2> sheep_;  // the positions last observed
 };
 
 }  // namespace herd

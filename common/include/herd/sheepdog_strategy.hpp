@@ -10,7 +10,9 @@
 
 namespace herd {
 
-enum class Phase { Positioning, Pushing, Done, Stalled };
+/// Blocked: the strategy found that no push it can make moves the formation on (ends the run, as
+/// Stalled does, with its own end_reason).
+enum class Phase { Positioning, Pushing, Done, Stalled, Blocked };
 
 const char* to_string(Phase p);
 

@@ -16,8 +16,9 @@
 namespace herd {
 
 /// How a run can end by the method itself (a process may also end it: a signal, a failure).
-enum class RunEnd { GoalReached, Stalled, MaxTime };
-/// "goal reached", "the sheepdog stalled", "max_time reached": summary.json's end_reason.
+enum class RunEnd { GoalReached, Stalled, MaxTime, Blocked };
+/// "goal reached", "the sheepdog stalled", "max_time reached", "the formation cannot be pushed on":
+/// summary.json's end_reason.
 const char* end_reason(RunEnd end);
 /// 0 for the goal, 1 otherwise.
 int exit_code(RunEnd end);
