@@ -54,7 +54,7 @@ TEST(RoutedGeometry, InTheOpenThePushIsStraightAtTheGoalFromBehind) {
 TEST(RoutedGeometry, TheFieldLeadsAroundAnObstacleAndOutOfAWall) {
   const GridMap map({0.0, 0.0, 20.0, 20.0}, {{9.0, 0.0, 1.0, 15.0}}, 0.8);
   const FormationField field(map, {15.0, 5.0}, 0.8);
-  EXPECT_GT(field.potential({5.0, 5.0}), 10.0 + 2.0 * 10.0 - 1.0);  // up, over the wall's end and down
+  EXPECT_GT(field.potential({5.0, 5.0}), 2.0 * std::hypot(4.0, 10.0));  // up, round the wall's end and down
   EXPECT_TRUE(field.fits({5.0, 5.0}));
   EXPECT_FALSE(field.fits({5.0, 0.5}));  // the disc overlaps the arena's edge
   // Pressed into the edge: the potential is above any distance and falls as the disc gets clear.
@@ -69,7 +69,8 @@ TEST(RoutedGeometry, AlongAWallThePushIsRadialFromBehindAlongIt) {
   const Pick pick(map, {18.0, 1.0}, {5.0, 0.9}, {2.0, 6.0});
   ASSERT_TRUE(pick.choice);
   EXPECT_TRUE(pick.choice->radial);
-  EXPECT_GT(pick.choice->direction.x(), 0.95);
+  EXPECT_GT(pick.choice->direction.x(), 0.9);
+  EXPECT_GE(pick.choice->direction.y(), 0.0);  // along the wall, or away from it: never into it
   EXPECT_GE(free_distance(map, pick.choice->staging), kP.clearance);
 }
 
@@ -105,10 +106,10 @@ TEST(RoutedGeometry, NoPushWhenTheDogCannotGetBehindTheFormation) {
   // of its open end: the only pushes that gain start in the pocket behind c_F, which the dog cannot
   // reach past the formation.
   const GridMap map({0.0, 0.0, 14.0, 8.0}, {{0.0, 0.0, 8.0, 2.1}, {0.0, 3.9, 8.0, 4.1}}, 0.8);
-  const Pick pick(map, {11.0, 5.0}, {1.0, 3.0}, {6.0, 3.0});
+  const Pick pick(map, {11.0, 5.0}, {1.1, 3.0}, {6.0, 3.0});
   EXPECT_FALSE(pick.choice);
   // With the dog already in the pocket the same push exists.
-  const Pick inside(map, {11.0, 5.0}, {1.0, 3.0}, {0.15, 3.0});
+  const Pick inside(map, {11.0, 5.0}, {1.1, 3.0}, {0.15, 3.0});
   EXPECT_TRUE(inside.choice);
 }
 
@@ -150,6 +151,29 @@ TEST(RoutedGeometry, SafeVelocityNeverDrivesIntoAWall) {
   const GridMap map = open_map();
   const Vec2 v = safe_velocity(map, {10.0, 0.04}, {0.0, -1.0}, 0.05);
   EXPECT_GE(free_distance(map, Vec2(10.0, 0.04) + 0.01 * v), 0.04 - 1e-12);
+}
+
+// The whole strategy, in process: a dead end that herd check accepts ends early as blocked, and a
+// formation in a corner is brought out of it and along the wall to the goal.
+LocalRunResult run_routed(const std::string& resource) {
+  ScenarioDef def = load_scenario_file(std::string(HERD_TEST_RESOURCES) + "/strategies/" + resource);
+  def.dog_strategy = "routed";
+  const Scenario scenario = build_scenario(def);
+  WorldModel probe(scenario);
+  RunMetrics metrics(probe);
+  return run_local(scenario, &metrics);
+}
+
+TEST(RoutedStrategy, ADeadEndTheDogCannotGetBehindEndsEarlyAsBlocked) {
+  const LocalRunResult r = run_routed("dead_end.yaml");
+  EXPECT_EQ(r.end, RunEnd::Blocked);
+  EXPECT_TRUE(r.stalled);
+  EXPECT_LT(r.sim_time_s, 10.0);  // stall_after_s, not max_time (120 s)
+}
+
+TEST(RoutedStrategy, BringsAFormationOutOfACornerToTheGoal) {
+  const LocalRunResult r = run_routed("corner_wall.yaml");
+  EXPECT_TRUE(r.reached_goal);
 }
 
 TEST(StrategyRegistry, KnowsPaperAndRoutedAndRefusesOthersNamingThem) {

@@ -93,6 +93,16 @@ TEST(TickEngine, StallEndsTheRun) {
   EXPECT_EQ(engine.close_tick(), std::optional<RunEnd>(RunEnd::Stalled));
 }
 
+TEST(TickEngine, ABlockedFormationEndsTheRunWithItsOwnReason) {
+  const Scenario s = short_run(10);
+  TickEngine engine(s, nullptr);
+  engine.guidance(Phase::Blocked, 1);
+  const auto end = engine.close_tick();
+  ASSERT_EQ(end, std::optional<RunEnd>(RunEnd::Blocked));
+  EXPECT_STREQ(end_reason(*end), "the formation cannot be pushed on");
+  EXPECT_EQ(exit_code(*end), 1);
+}
+
 TEST(TickEngine, GuidanceChangesAndContactsGoToEventsOnce) {
   const Scenario s = short_run(10);
   const fs::path dir = fresh_dir("events");
