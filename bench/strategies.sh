@@ -3,7 +3,7 @@
 # the shipped scenarios and on HARD_MAPS generated cluttered maps (the formation against a wall, in
 # a corner or anywhere), each run once with `herd run --in-process --strategy NAME`. Prints per
 # strategy the success rate, time to goal (and per metre of path), sheepdog path length, max and
-# mean distortion, contacts and stalls; writes OUT/strategies.csv and OUT/strategies.png; checks the
+# mean distortion, contacts, stalls and blocked runs; writes OUT/strategies.csv and OUT/strategies.png; checks the
 # targets of docs/strategies.md. Exit status: 0 when every target is met, 1 otherwise.
 #
 # Environment: BUILD_DIR (default build), HARD_MAPS (60), OUT (BUILD_DIR/bench-strategies),

@@ -7,7 +7,8 @@ import os
 import sys
 
 FIELDS = ["strategy", "kind", "scenario", "reached_goal", "end_reason", "sim_time_s", "path_length_m",
-          "time_per_m", "dog_travel_m", "max_distortion", "mean_distortion", "contacts", "stalled"]
+          "time_per_m", "dog_travel_m", "max_distortion", "mean_distortion", "contacts", "stalled", "blocked"]
+BLOCKED = "the formation cannot be pushed on"
 
 
 def load(out):
@@ -30,7 +31,8 @@ def load(out):
                          "sim_time_s": t, "path_length_m": L, "time_per_m": t / L if L > 0 else 0.0,
                          "dog_travel_m": s.get("dog_travel_m", 0.0), "max_distortion": s.get("max_distortion", 0.0),
                          "mean_distortion": s.get("mean_distortion", 0.0), "contacts": s.get("contacts", 0),
-                         "stalled": "stalled" in s.get("end_reason", "")})
+                         "stalled": "stalled" in s.get("end_reason", ""),
+                         "blocked": s.get("end_reason", "") == BLOCKED})
     return rows
 
 
@@ -39,18 +41,20 @@ def mean(xs):
 
 
 def table(rows):
-    print("\n%-8s %-8s %5s %8s %9s %8s %9s %9s %9s %8s %6s" % (
-        "strategy", "maps", "runs", "success", "time s", "s/m", "dog m", "max dist", "mean dist", "contacts", "stalls"))
+    print("\n%-8s %-8s %5s %8s %9s %8s %9s %9s %9s %8s %6s %7s" % (
+        "strategy", "maps", "runs", "success", "time s", "s/m", "dog m", "max dist", "mean dist", "contacts", "stalls",
+        "blocked"))
     groups = sorted({(r["strategy"], r["kind"]) for r in rows}, key=lambda g: (g[1], g[0]))
     for strategy, kind in groups:
         g = [r for r in rows if r["strategy"] == strategy and r["kind"] == kind]
         ok = [r for r in g if r["reached_goal"]]
-        print("%-8s %-8s %5d %7.1f%% %9.2f %8.2f %9.1f %9.4f %9.4f %8d %6d" % (
+        print("%-8s %-8s %5d %7.1f%% %9.2f %8.2f %9.1f %9.4f %9.4f %8d %6d %7d" % (
             strategy, kind, len(g), 100.0 * len(ok) / len(g), mean([r["sim_time_s"] for r in ok]),
             mean([r["time_per_m"] for r in ok]), mean([r["dog_travel_m"] for r in g]),
             max(r["max_distortion"] for r in g), mean([r["mean_distortion"] for r in g]),
-            sum(r["contacts"] for r in g), sum(r["stalled"] for r in g)))
-    print("(time, s/m: over the runs that reached the goal; dog m, mean dist: over all; max dist: the worst run)")
+            sum(r["contacts"] for r in g), sum(r["stalled"] for r in g), sum(r["blocked"] for r in g)))
+    print("(time, s/m: over the runs that reached the goal; dog m, mean dist: over all; max dist: the worst run;")
+    print(" blocked: ended early, no push moves the formation on; counted as not reached)")
 
 
 def targets(rows):
