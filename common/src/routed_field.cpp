@@ -17,7 +17,7 @@ constexpr int kDi[8] = {1, -1, 0, 0, 1, 1, -1, -1}, kDj[8] = {0, 0, 1, -1, 1, -1
 }  // namespace
 
 FormationField::FormationField(const GridMap& map, const Vec2& goal, double R_F, double wall_band, double wall_cost)
-    : map_(map), R_F_(R_F), free_(static_cast<std::size_t>(map.nx()) * map.ny()), distance_(free_.size(), kInf) {
+    : map_(map), R_F_(R_F), goal_(goal), free_(static_cast<std::size_t>(map.nx()) * map.ny()), distance_(free_.size(), kInf) {
   const int n = map.nx() * map.ny();
   std::vector<double> factor(n, kInf);
   for (int k = 0; k < n; ++k) {

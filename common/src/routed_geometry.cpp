@@ -33,6 +33,8 @@ namespace {
 // How much the potential falls when c_F moves a step along d; <= 0 when it does not, or when the
 // formation would pass where the potential is infinite on the way.
 double gain_along(const PushInputs& in, const Vec2& d, double step, double sheep_margin) {
+  // Near the goal a full step would overshoot it: every direction would seem to lose.
+  step = std::min(step, std::max(0.05, (in.field.goal() - in.c_F).norm()));
   // The disc about c_F is the formation's shape only roughly (it turns, it stretches): its sheep
   // themselves must stay clear, or get no nearer to what they are close to already.
   if (in.sheep)

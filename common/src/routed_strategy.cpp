@@ -195,12 +195,15 @@ SheepdogStep RoutedStrategy::step(const Vec2& p_s, const Vec2& c_F, double t) {
   const auto push = choose_push_point(in, p_);
   if (const auto end = ended(c_F, push.has_value(), t, out)) {
     phase_ = *end;
-  } else if (!push) {
-    // Nowhere to push from yet: keep out of the sensing disc, so as not to push the wrong way.
-    pushing_ = false;
-    out.v = inside ? config_.speed * unit(p_s - c_F) : Vec2::Zero().eval();
   } else {
-    out.v = drive(p_s, c_F, *push, t, out);
+    out.v = push ? drive(p_s, c_F, *push, t, out) : Vec2::Zero().eval();
+    // Nowhere to push from, or no way there: out of the sensing disc, so as not to push the wrong
+    // way, and far enough out that the radial approaches count again.
+    if (!push || (!pushing_ && out.v.norm() < 1e-12)) {
+      pushing_ = false;
+      phase_ = Phase::Positioning;
+      if ((p_s - c_F).norm() < 2.0 * config_.R_F + 0.1) out.v = config_.speed * unit(p_s - c_F);
+    }
   }
   if (phase_ == Phase::Stalled || phase_ == Phase::Blocked) out.v = Vec2::Zero();
   out.v = safe_velocity(map_, p_s, out.v, p_.clearance * 0.5);

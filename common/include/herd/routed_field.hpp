@@ -21,12 +21,14 @@ class FormationField {
   double potential(const Vec2& c_F) const;
   /// True when c_F is where the formation's disc fits (potential is a distance to the goal).
   bool fits(const Vec2& c_F) const;
+  const Vec2& goal() const { return goal_; }
   /// free_distance at every cell's centre (index j * nx + i), computed once for the dog's reach too.
   const std::vector<double>& cell_free() const { return free_; }
 
  private:
   const GridMap& map_;
   double R_F_;
+  Vec2 goal_;
   double outside_;                 // above every finite distance
   std::vector<double> free_;       // per cell
   std::vector<double> distance_;   // per cell, +inf where the disc does not fit
