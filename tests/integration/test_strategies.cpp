@@ -70,7 +70,7 @@ TEST(Strategies, RoutedEndsEarlyWhenTheFormationCannotBePushedOn) {
   EXPECT_FALSE(s["reached_goal"].get<bool>());
   EXPECT_EQ(s["end_reason"].get<std::string>(), "the formation cannot be pushed on");
   EXPECT_LT(s["sim_time_s"].get<double>(), 20.0);  // max_time is 120 s
-  EXPECT_NE(read_file(dir + "/events.log").find("blocked: no push the sheepdog can make"), std::string::npos);
+  EXPECT_NE(read_file(dir + "/events.log").find("phase blocked"), std::string::npos);  // as the world heard it
 }
 
 TEST(Strategies, RoutedRunsTheShippedScenariosOverDds) {
