@@ -1,6 +1,7 @@
 // The `routed` sheepdog's own A*: a weighted grid search around obstacles and the formation.
 #include "herd/routed_geometry.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <queue>
@@ -39,13 +40,18 @@ std::vector<Vec2> walk_back(const GridMap& map, const std::vector<int>& parent, 
 
 }  // namespace
 
+double route_keep_out(double r, double solid, double R_F, const RoutedParams& p) {
+  if (solid > 0.0 && r >= solid) return solid;
+  return std::min(solid > 0.0 ? solid : R_F + p.gap, std::max(0.0, r - 0.05));
+}
+
 std::vector<Vec2> dog_route(const GridMap& map, const Vec2& from, const Vec2& to, const Vec2& c_F, double R_F,
-                            const RoutedParams& p) {
+                            const RoutedParams& p, double solid) {
   const auto start = map.cell_of(from), goal = map.cell_of(to);
   if (!start || !goal) return {};
   // A dog already nearer than the limits (pressed to a wall, close to the formation) may leave.
   const double clearance = std::min(p.clearance, std::max(0.0, free_distance(map, from) - 0.01));
-  const double keep_out = std::min(R_F + p.gap, std::max(0.0, (from - c_F).norm() - 0.05));
+  const double keep_out = route_keep_out((from - c_F).norm(), solid, R_F, p);
   RouteGrid g{map, c_F, clearance, keep_out, 2.0 * R_F + p.zone_margin, p.zone_cost,
               std::vector<std::int8_t>(static_cast<std::size_t>(map.nx()) * map.ny(), -1)};
   // choose_push_point checked the point itself; its cell's centre may lie a few centimetres nearer

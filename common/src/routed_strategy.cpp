@@ -11,6 +11,9 @@ namespace herd {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
+// The dog counts as outside the sensing disc beyond 2 R_F + this: the reach flood fill and the
+// route to a radial staging point keep the same distance, so the route stays where the reach was.
+constexpr double kOutsideMargin = 0.05;
 
 std::string describe(const char* what, std::size_t index, const Vec2& p) {
   char buf[128];
@@ -42,6 +45,7 @@ void RoutedStrategy::restore(Phase phase, std::size_t waypoint) {
   planned_at_ = -1.0;
   reached_at_ = -1.0;
   pushing_ = false;
+  staging_ = false;
   blocked_since_ = -1.0;
   best_potential_ = std::numeric_limits<double>::infinity();
 }
@@ -111,15 +115,16 @@ void RoutedStrategy::refresh_reach(const Vec2& p_s, const Vec2& c_F, double t) {
   if (reached_at_ >= 0.0 && t - reached_at_ < p_.replan_s && (c_F - reached_for_).norm() < 0.1) return;
   const double clearance = std::min(p_.clearance, std::max(0.0, free_distance(map_, p_s) - 0.01));
   const auto& cells = field_.cell_free();
-  outside_ = DogReach(map_, cells, p_s, c_F, 2.0 * config_.R_F + 0.05, clearance);
+  outside_ = DogReach(map_, cells, p_s, c_F, 2.0 * config_.R_F + kOutsideMargin, clearance);
   around_ = DogReach(map_, cells, p_s, c_F, std::min(config_.R_F + p_.gap, (p_s - c_F).norm() - 0.05), clearance);
   reached_at_ = t;
   reached_for_ = c_F;
 }
 
-Vec2 RoutedStrategy::position(const Vec2& p_s, const Vec2& c_F, const Vec2& target, double t) {
+// `solid`: how far from c_F the route keeps (0: R_F + gap).
+Vec2 RoutedStrategy::position(const Vec2& p_s, const Vec2& c_F, const Vec2& target, double solid, double t) {
   if (route_.empty() || t - planned_at_ >= p_.replan_s || (target - planned_for_).norm() > 0.2) {
-    route_ = dog_route(map_, p_s, target, c_F, config_.R_F, p_);
+    route_ = dog_route(map_, p_s, target, c_F, config_.R_F, p_, solid);
     planned_at_ = t;
     planned_for_ = target;
   }
@@ -129,7 +134,7 @@ Vec2 RoutedStrategy::position(const Vec2& p_s, const Vec2& c_F, const Vec2& targ
   for (std::size_t k = 1; k < route_.size(); ++k)
     if ((route_[k] - p_s).norm() < (route_[near] - p_s).norm()) near = k;
   route_.erase(route_.begin(), route_.begin() + static_cast<std::ptrdiff_t>(near));
-  const double keep_out = std::min(config_.R_F + p_.gap, (p_s - c_F).norm() - 0.05);
+  const double keep_out = route_keep_out((p_s - c_F).norm(), solid, config_.R_F, p_);
   Vec2 aim = route_.front();
   for (std::size_t k = 1; k < route_.size() && k <= 8; ++k)
     if (segment_free(map_, p_s, route_[k], std::min(p_.clearance, free_distance(map_, p_s)), c_F, keep_out))
@@ -166,7 +171,12 @@ Vec2 RoutedStrategy::drive(const Vec2& p_s, const Vec2& c_F, const PushChoice& p
   if (on_line && !pushing_) push_began_ = t;
   pushing_ = on_line;
   phase_ = on_line ? Phase::Pushing : Phase::Positioning;
-  if (!on_line) return position(p_s, c_F, push.radial ? push.staging : push.point, t);
+  // A radial staging point was found reachable outside the sensing disc: the route keeps outside
+  // it too, or the dog cuts into the disc, counts as inside, and loses the radial push it went for.
+  staging_ = !on_line && push.radial;
+  if (!on_line)
+    return push.radial ? position(p_s, c_F, push.staging, 2.0 * config_.R_F + kOutsideMargin, t)
+                       : position(p_s, c_F, push.point, 0.0, t);
   push_dir_ = d;
   route_.clear();
   return push_speed(r, t) * unit(d - p_.push_gain * off);
@@ -189,7 +199,11 @@ SheepdogStep RoutedStrategy::step(const Vec2& p_s, const Vec2& c_F, double t) {
     return out;
   }
   refresh_reach(p_s, c_F, t);
-  const bool inside = (p_s - c_F).norm() < 2.0 * config_.R_F + 0.05;
+  // On its way to a radial staging point the dog still counts as outside up to 2 R_F itself (the
+  // formation does not move yet): a dip of a centimetre into the margin must not drop the push it
+  // is going for for one that needs no staging, and back (the dog would hover on the disc's rim).
+  const double rim = 2.0 * config_.R_F + (staging_ ? 0.0 : kOutsideMargin);
+  const bool inside = (p_s - c_F).norm() < rim;
   const PushInputs in{map_, field_, c_F, p_s, config_.R_F, inside ? nullptr : &outside_, &around_,
                       pushing_ ? &push_dir_ : nullptr, &sheep_};
   const auto push = choose_push_point(in, p_);

@@ -141,6 +141,21 @@ TEST(RoutedGeometry, TheDogRoutesAroundTheFormation) {
   for (const Vec2& q : r) EXPECT_GE((q - c_F).norm(), 2.0 * 0.8) << q.transpose();
 }
 
+// On its way to a radial staging point the dog keeps outside the sensing disc the whole way, as the
+// reach that found the point did: no 5 cm cut into the disc (it would count as inside there).
+TEST(RoutedGeometry, ARouteOutsideAGivenDiscStaysOutOfIt) {
+  const GridMap map = open_map();
+  const Vec2 c_F(10.0, 10.0);
+  const double solid = 2.0 * 0.8 + 0.05;
+  const Vec2 from = c_F + Vec2(0.0, solid + 0.01), to = c_F + Vec2(0.0, -(solid + 0.1));
+  const auto r = dog_route(map, from, to, c_F, 0.8, kP, solid);
+  ASSERT_FALSE(r.empty());
+  for (const Vec2& q : r) EXPECT_GE((q - c_F).norm(), solid) << q.transpose();
+  EXPECT_DOUBLE_EQ(route_keep_out(solid + 0.01, solid, 0.8, kP), solid);
+  EXPECT_DOUBLE_EQ(route_keep_out(solid - 0.02, solid, 0.8, kP), solid - 0.07);  // inside: it may leave
+  EXPECT_DOUBLE_EQ(route_keep_out(3.0, 0.0, 0.8, kP), 0.8 + kP.gap);
+}
+
 TEST(RoutedGeometry, NoRouteIntoAWalledOffPocket) {
   const GridMap map({0.0, 0.0, 20.0, 20.0}, {{4.0, 4.0, 4.0, 0.5}, {4.0, 7.5, 4.0, 0.5}, {4.0, 4.0, 0.5, 4.0},
                                              {7.5, 4.0, 0.5, 4.0}}, 0.8);
@@ -174,6 +189,14 @@ TEST(RoutedStrategy, ADeadEndTheDogCannotGetBehindEndsEarlyAsBlocked) {
 TEST(RoutedStrategy, BringsAFormationOutOfACornerToTheGoal) {
   const LocalRunResult r = run_routed("corner_wall.yaml");
   EXPECT_TRUE(r.reached_goal);
+}
+
+// The only way behind the formation is round it and up a band one cell wide between the wall and
+// the sensing disc: the dog goes there for its radial push instead of hovering on the disc's rim.
+TEST(RoutedStrategy, GoesDownTheNarrowBandBesideAWallToPush) {
+  const LocalRunResult r = run_routed("blocked_line.yaml");
+  EXPECT_TRUE(r.reached_goal);
+  EXPECT_LT(r.sim_time_s, 60.0);
 }
 
 TEST(StrategyRegistry, KnowsPaperAndRoutedAndRefusesOthersNamingThem) {

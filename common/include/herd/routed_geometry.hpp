@@ -67,10 +67,15 @@ struct PushInputs {
 std::optional<PushChoice> choose_push_point(const PushInputs& in, const RoutedParams& p);
 
 /// The dog's route from `from` to `to` over 0.1 m cells with its own clearance, around the disc of
-/// radius R_F + gap about c_F (solid) and the sensing disc 2 R_F + zone_margin (costly). Cell centres,
-/// `to` last; empty when there is none.
+/// radius `solid` about c_F (R_F + gap when <= 0) and the sensing disc 2 R_F + zone_margin (costly).
+/// Cell centres, `to` last; empty when there is none.
 std::vector<Vec2> dog_route(const GridMap& map, const Vec2& from, const Vec2& to, const Vec2& c_F, double R_F,
-                            const RoutedParams& p);
+                            const RoutedParams& p, double solid = 0.0);
+
+/// How near to c_F the route of a dog at distance r from it may come: `solid` (R_F + gap when <= 0),
+/// or a little less than r for a dog already nearer (so that it may leave). A dog outside a given
+/// `solid` disc stays out of it all the way: no leeway to cut in.
+double route_keep_out(double r, double solid, double R_F, const RoutedParams& p);
 
 /// True when the straight segment a-b keeps `clearance` from obstacles and edges and `keep_out` from c.
 bool segment_free(const GridMap& map, const Vec2& a, const Vec2& b, double clearance, const Vec2& c,

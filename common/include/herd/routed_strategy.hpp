@@ -33,7 +33,7 @@ class RoutedStrategy : public SheepdogStrategy {
   std::optional<Phase> ended(const Vec2& c_F, bool have_push, double t, SheepdogStep& out);
   void refresh_reach(const Vec2& p_s, const Vec2& c_F, double t);
   Vec2 drive(const Vec2& p_s, const Vec2& c_F, const PushChoice& push, double t, SheepdogStep& out);
-  Vec2 position(const Vec2& p_s, const Vec2& c_F, const Vec2& target, double t);
+  Vec2 position(const Vec2& p_s, const Vec2& c_F, const Vec2& target, double solid, double t);
   double push_speed(double r, double t) const;
 
   SheepdogConfig config_;
@@ -50,6 +50,7 @@ class RoutedStrategy : public SheepdogStrategy {
   double reached_at_ = -1.0;
   Vec2 reached_for_{0.0, 0.0};
   bool pushing_ = false;
+  bool staging_ = false;     // positioning towards a radial push's staging point
   Vec2 push_dir_{0.0, 0.0};    // the push in force while pushing_
   double pushed_at_ = 0.0;     // when push_dir_ was last set
   double push_began_ = 0.0;    // when the push in force began
