@@ -16,6 +16,7 @@ RUN ./scripts/install-deps.sh --run \
 # The sources of the binaries only (never a local build/ tree: its CMake cache names another
 # directory; nor tests/ or scenarios/, whose changes need no recompile).
 COPY CMakeLists.txt ./
+COPY cmake/ cmake/
 COPY agents/ agents/
 COPY bench/ bench/
 COPY common/ common/
@@ -27,7 +28,7 @@ COPY sheepdog/ sheepdog/
 COPY world/ world/
 ENV CCACHE_DIR=/ccache
 RUN --mount=type=cache,target=/ccache \
-    cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHERD_WITH_TESTS=OFF \
+    cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHERD_WITH_TESTS=OFF -DHERD_WITH_PYTHON=OFF \
           -DCMAKE_CXX_COMPILER_LAUNCHER=ccache >/dev/null \
  && cmake --build build -j"$(nproc)" --target herd herd-world herd-sheep herd-sheepdog herd-pingpong \
  && (ccache --show-stats | grep -Ei 'hits|misses' || true)
