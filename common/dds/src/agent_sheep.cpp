@@ -74,18 +74,7 @@ int run_sheep(int argc, char** argv, SheepFn law, const std::string& program) {
   app.add_option("--wait", wait_s, "seconds to wait for the scenario announcement")->capture_default_str();
   add_common_options(app, common);
   CLI11_PARSE(app, argc, argv);
-  try {
-    return serve_sheep(common, id, wait_s, std::move(law));
-  } catch (const ScenarioError& e) {
-    spdlog::error("{}", e.what());
-    return kExitBadInput;
-  } catch (const std::invalid_argument& e) {
-    spdlog::error("{}", e.what());
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    spdlog::error("{}", e.what());
-    return kExitRuntime;
-  }
+  return exit_status_of([&] { return serve_sheep(common, id, wait_s, std::move(law)); });
 }
 
 }  // namespace herd

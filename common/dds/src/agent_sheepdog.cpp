@@ -111,18 +111,7 @@ int run_sheepdog(int argc, char** argv, SheepdogStrategyFactory factory, const s
   app.add_option("--wait", wait_s, "seconds to wait for the scenario announcement")->capture_default_str();
   add_common_options(app, common);
   CLI11_PARSE(app, argc, argv);
-  try {
-    return serve_sheepdog(common, wait_s, factory);
-  } catch (const ScenarioError& e) {
-    spdlog::error("{}", e.what());
-    return kExitBadInput;
-  } catch (const std::invalid_argument& e) {
-    spdlog::error("{}", e.what());
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    spdlog::error("{}", e.what());
-    return kExitRuntime;
-  }
+  return exit_status_of([&] { return serve_sheepdog(common, wait_s, factory); });
 }
 
 }  // namespace herd

@@ -129,4 +129,19 @@ std::int64_t now_ns() {
       .count();
 }
 
+int exit_status_of(const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const ScenarioError& e) {
+    spdlog::error("{}", e.what());
+    return kExitBadInput;
+  } catch (const std::invalid_argument& e) {
+    spdlog::error("{}", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return kExitRuntime;
+  }
+}
+
 }  // namespace herd

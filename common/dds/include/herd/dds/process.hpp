@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdint>
+#include <functional>
 #include <initializer_list>
 #include <vector>
 #include <optional>
@@ -59,5 +60,9 @@ std::string new_run_id();
 
 /// Steady clock, nanoseconds.
 std::int64_t now_ns();
+
+/// Runs an agent's `body` and turns what it throws into one logged line and the documented exit
+/// status: bad input (ScenarioError, std::invalid_argument) 2, anything else 3.
+int exit_status_of(const std::function<int()>& body);
 
 }  // namespace herd
