@@ -1,7 +1,8 @@
 // Size (ctest label `scale`): a generated 36-sheep formation through real processes reaches its
 // goal with nothing lost or missed, 100 sheep start and run 5 s with nothing lost, and a killed
 // sheep is named within 2 s: among 64 by the world alone (through DDS, with a discovery server and
-// with the unicast star), among 36 by herd run's supervisor; 16 sheep keep the reliable set under loss.
+// with the unicast star), among 100 under the star, among 36 by herd run's supervisor; 16 sheep
+// keep the reliable set under loss.
 #include "harness.hpp"
 
 #include "herd/dds/discovery_server.hpp"
@@ -110,14 +111,15 @@ double seconds_until(const std::string& file, const std::string& text, Clock::ti
   return -1;
 }
 
-/// The processes of a run of 64 sheep started by hand on `domain`, discovering as `extra` says.
+/// The processes of a run of `sheep` sheep started by hand on `domain`, discovering as `extra` says.
 struct HandRun {
   pid_t world = -1;
-  std::vector<pid_t> agents;  ///< the sheepdog, then sheep 1..64
+  std::vector<pid_t> agents;  ///< the sheepdog, then sheep 1..sheep
 };
 
-HandRun start_by_hand(const std::string& dir, const std::string& d, const std::vector<std::string>& extra) {
-  const std::string scenario = generated(dir, 64);
+HandRun start_by_hand(const std::string& dir, const std::string& d, const std::vector<std::string>& extra,
+                      int sheep = 64) {
+  const std::string scenario = generated(dir, sheep);
   auto with = [&](std::vector<std::string> argv) {
     argv.insert(argv.end(), extra.begin(), extra.end());
     return argv;
@@ -127,7 +129,7 @@ HandRun start_by_hand(const std::string& dir, const std::string& d, const std::v
                         "--domain", d, "--qos", "reliable_large"}),
                   dir + "/world.log");
   h.agents.push_back(spawn(with({bin("herd-sheepdog"), "--domain", d, "--qos", "reliable_large"}), dir + "/sheepdog.log"));
-  for (int id = 1; id <= 64; ++id)
+  for (int id = 1; id <= sheep; ++id)
     h.agents.push_back(spawn(with({bin("herd-sheep"), "--id", std::to_string(id), "--domain", d, "--qos",
                                    "reliable_large"}),
                              dir + "/sheep-" + std::to_string(id) + ".log"));
@@ -171,16 +173,26 @@ TEST(Scale, AKilledSheepAmongSixtyFourIsNamedByTheWorldWithinTwoSeconds) {
 
 // The same under the unicast star with static endpoints (herd run's discovery from 64 sheep): the
 // dead participant's lease runs out at the world itself, the hub.
-TEST(Scale, AKilledSheepAmongSixtyFourIsNamedByTheWorldWithinTwoSecondsUnderTheStar) {
-  const std::string dir = fresh_dir("scale64_kill_star");
-  const std::string d = "182";
+/// Starts `sheep` sheep by hand under the star, kills one, and stops the rest.
+void expect_killed_sheep_named_under_the_star(const std::string& name, const std::string& d, int sheep) {
+  const std::string dir = fresh_dir(name);
   const std::string hub = "127.0.0.1:" + std::to_string(dds::free_udp_port("127.0.0.1"));
   const std::string endpoints = dir + "/static_endpoints.xml";
-  const Result r = run({bin("herd-static-endpoints"), "--sheep", "64", "--qos", "reliable_large", "--out", endpoints}, 60);
+  const Result r = run({bin("herd-static-endpoints"), "--sheep", std::to_string(sheep), "--qos", "reliable_large",
+                        "--out", endpoints},
+                       60);
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  HandRun h = start_by_hand(dir, d, {"--hub", hub, "--discovery", "static", "--static-endpoints", endpoints});
+  HandRun h = start_by_hand(dir, d, {"--hub", hub, "--discovery", "static", "--static-endpoints", endpoints}, sheep);
   expect_killed_sheep_named(dir, d, h);
   stop_by_hand(d, h);
+}
+
+TEST(Scale, AKilledSheepAmongSixtyFourIsNamedByTheWorldWithinTwoSecondsUnderTheStar) {
+  expect_killed_sheep_named_under_the_star("scale64_kill_star", "182", 64);
+}
+
+TEST(Scale, AKilledSheepAmongAHundredIsNamedByTheWorldWithinTwoSecondsUnderTheStar) {
+  expect_killed_sheep_named_under_the_star("scale100_kill_star", "191", 100);
 }
 
 TEST(Scale, AKilledSheepAmongThirtySixIsNamedByHerdRunWithinTwoSeconds) {
