@@ -75,10 +75,16 @@ def thread_counters(pid, tid):
     if not status or not stat:
         return None
     fields = dict(line.split(":", 1) for line in status.splitlines() if ":" in line)
-    after = stat.rsplit(")", 1)[1].split()
-    hz = os.sysconf("SC_CLK_TCK")
+    # schedstat's time on the CPU is in nanoseconds; stat's utime + stime in clock ticks (10 ms)
+    # would round a thread that wakes often for a few microseconds down to nothing.
+    schedstat = read(f"/proc/{pid}/task/{tid}/schedstat")
+    if schedstat:
+        cpu_s = int(schedstat.split()[0]) / 1e9
+    else:
+        after = stat.rsplit(")", 1)[1].split()
+        cpu_s = (int(after[11]) + int(after[12])) / os.sysconf("SC_CLK_TCK")
     return {"voluntary": int(fields["voluntary_ctxt_switches"]), "involuntary": int(fields["nonvoluntary_ctxt_switches"]),
-            "cpu_s": (int(after[11]) + int(after[12])) / hz}
+            "cpu_s": cpu_s}
 
 
 def snapshot(ports, waits):

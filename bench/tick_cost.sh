@@ -82,7 +82,10 @@ HERD_PID=""
 if [ "$rc" -gt 1 ]; then
   echo "tick_cost: herd run failed (exit $rc):" >&2
   tail -n 5 "$OUT/run.log" >&2
-  exit 3
+  # Fast DDS 2.9.1 can abort in the world while a large run's participants leave, after the
+  # outputs are written (docs/troubleshooting.md, PDP.cpp): the ticks were measured all the same.
+  grep -q '"ticks"' "$OUT/run/summary.json" 2>/dev/null || exit 3
+  echo "tick_cost: the run wrote its summary before it failed: its ticks are reported below" >&2
 fi
 REPORT=("$OUT/run" "$OUT/threads.json")
 [ "$MESSAGES" = 0 ] || REPORT+=("$OUT/messages.json")

@@ -15,7 +15,8 @@
        endpoint's reliability and durability in that file come from the profiles below.
      - per-tick topics (observations, commands): one set of profiles per QoS set, chosen with
        the qos option of herd run and of each process: reliable (default below 16 sheep),
-       reliable_large (herd run's default from 16 sheep) and best_effort.
+       reliable_large (herd run's default from 16 sheep) and best_effort; a set may give the
+       shared-memory transport writers of its own ("<set>.shm.<kind>", reliable does).
        They carry no liveliness lease: a finite lease makes every received sample restart a
        timer on the event thread. A lost agent shows as its participant leaving (lease below).
      - durable topics (scenario, run control, sheepdog status): reliable, transient-local.
@@ -204,6 +205,40 @@
         <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
       </times>
     </data_reader>
+
+    <!-- QoS set "reliable" on shared memory: a node on the shm transport makes its per-tick
+         writers from these (common/dds writer_profiles.hpp); the readers are those above. The
+         same QoS but for one timer. Every sample sent to a reliable reader restarts the
+         writer's NACK-suppression timer for that reader; at 0 it fires at once, so each sample
+         cost the writer's event thread a wake-up. At one heartbeat period it fires at most once
+         a period: a third fewer context switches per tick in open_field. A NACK that comes
+         while its sample is still held back is ignored until the next heartbeat, which slows
+         repairs under loss (a tenth of the samples lost: real-time factor 2.0-2.4 against
+         3.4-3.9), hence shared memory only, where no fault plan acts on the wire. -->
+    <data_writer profile_name="reliable.shm.observation_writer">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>2000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+        <nackSupressionDuration><sec>0</sec><nanosec>2000000</nanosec></nackSupressionDuration>
+      </times>
+    </data_writer>
+    <data_writer profile_name="reliable.shm.command_writer">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>2000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+        <nackSupressionDuration><sec>0</sec><nanosec>2000000</nanosec></nackSupressionDuration>
+      </times>
+    </data_writer>
 
     <!-- QoS set "reliable_large": reliable for formations of dozens to hundreds of agents, which
          herd run picks from 16 sheep. The heartbeat of "reliable" and its per-sample timers wake

@@ -1,14 +1,18 @@
 // Node, Writer and Reader (common/dds node.hpp) over real Fast DDS in one process: callbacks in
 // place before a reader exists, no participant left behind by a failed constructor, refused
-// writes counted apart from sent ones, the unicast star. Domains 170-172, 183.
+// writes counted apart from sent ones, the unicast star, the shared-memory writer profiles.
+// Domains 170-172, 183, 55.
 #include "herd/dds/node.hpp"
 #include "herd/dds/discovery_server.hpp"
 #include "herd/dds/topics.hpp"
+#include "herd/dds/writer_profiles.hpp"
 
 #include "herdPubSubTypes.h"
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastrtps/attributes/PublisherAttributes.h>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
 
 #include <gtest/gtest.h>
 
@@ -127,6 +131,43 @@ TEST_F(NodeTest, AWriteDdsRefusesIsReportedAndCounted) {
   EXPECT_GE(refused, 1) << "no write was refused: the test's premise does not hold";
   EXPECT_EQ(writer.failures(), static_cast<std::uint64_t>(refused));
   EXPECT_NE(writer.last_failure().find("timeout"), std::string::npos) << writer.last_failure();
+}
+
+// On shared memory the reliable set's per-tick writers are its shared-memory profiles, which
+// differ from the plain ones only in the NACK-suppression timer: the same reliability,
+// durability, history and heartbeat, so that a run on shared memory keeps the set's meaning.
+TEST_F(NodeTest, OnSharedMemoryTheReliableWritersDifferOnlyInTheirNackSuppression) {
+  EXPECT_EQ(writer_profile_on(kTransportShm, "reliable." + kCommandWriter), "reliable.shm." + kCommandWriter);
+  EXPECT_EQ(writer_profile_on(kTransportUdp, "reliable." + kCommandWriter), "reliable." + kCommandWriter);
+  EXPECT_EQ(writer_profile_on(kTransportShm, "reliable_large." + kCommandWriter), "reliable_large." + kCommandWriter);
+  EXPECT_EQ(writer_profile_on(kTransportShm, kDurableWriter), kDurableWriter);
+  auto suppression_of = [](const std::string& transport) {
+    NodeOptions options;
+    options.transport = transport;
+    Node node(55, "herd-test-writer-profiles", options);
+    const auto& times = node.writer<msg::ObservationPubSubType>(observation_topic(1), node.per_tick(kObservationWriter))
+                            .raw()
+                            ->get_qos()
+                            .reliable_writer_qos()
+                            .times;
+    return times.nackSupressionDuration;
+  };
+  EXPECT_GT(suppression_of(kTransportShm), suppression_of(kTransportUdp)) << "the writer did not take its shm profile";
+  namespace xp = eprosima::fastrtps::xmlparser;
+  for (const std::string& kind : {kObservationWriter, kCommandWriter}) {
+    eprosima::fastrtps::PublisherAttributes plain, tuned;
+    ASSERT_EQ(xp::XMLProfileManager::fillPublisherAttributes("reliable." + kind, plain, false), xp::XMLP_ret::XML_OK);
+    ASSERT_EQ(xp::XMLProfileManager::fillPublisherAttributes("reliable.shm." + kind, tuned, false),
+              xp::XMLP_ret::XML_OK);
+    EXPECT_EQ(tuned.qos.m_reliability.kind, plain.qos.m_reliability.kind) << kind;
+    EXPECT_EQ(tuned.qos.m_durability.kind, plain.qos.m_durability.kind) << kind;
+    EXPECT_EQ(tuned.qos.m_disablePositiveACKs.enabled, plain.qos.m_disablePositiveACKs.enabled) << kind;
+    EXPECT_EQ(tuned.topic.historyQos.kind, plain.topic.historyQos.kind) << kind;
+    EXPECT_EQ(tuned.topic.historyQos.depth, plain.topic.historyQos.depth) << kind;
+    EXPECT_EQ(tuned.times.heartbeatPeriod, plain.times.heartbeatPeriod) << kind;
+    EXPECT_EQ(tuned.times.nackResponseDelay, plain.times.nackResponseDelay) << kind;
+    EXPECT_EQ(tuned.qos.disable_heartbeat_piggyback, plain.qos.disable_heartbeat_piggyback) << kind;
+  }
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 #include "herd/dds/node.hpp"
 
 #include "herd/dds/topics.hpp"
+#include "herd/dds/writer_profiles.hpp"
 
 #include "herd/dds/fault_transport.hpp"
 #include "herd/dds/security.hpp"
@@ -10,7 +11,9 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/attributes/PublisherAttributes.h>
 #include <fastrtps/utils/IPLocator.h>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <fastdds/statistics/dds/domain/DomainParticipant.hpp>
 #include <fastdds/statistics/topic_names.hpp>
 
@@ -188,6 +191,16 @@ void use_discovery(fdds::DomainParticipantQos& qos, const NodeOptions& options) 
 
 }  // namespace
 
+std::string writer_profile_on(const std::string& transport, const std::string& profile) {
+  const auto dot = profile.find('.');
+  if (transport != kTransportShm || dot == std::string::npos) return profile;
+  load_profiles();
+  const std::string shm = profile.substr(0, dot) + ".shm" + profile.substr(dot);
+  namespace xp = eprosima::fastrtps::xmlparser;
+  eprosima::fastrtps::PublisherAttributes probe;
+  return xp::XMLProfileManager::fillPublisherAttributes(shm, probe, false) == xp::XMLP_ret::XML_OK ? shm : profile;
+}
+
 eprosima::fastrtps::rtps::Locator_t udp_locator(const std::string& address_port, const std::string& what) {
   using eprosima::fastrtps::rtps::IPLocator;
   const auto colon = address_port.rfind(':');
@@ -301,8 +314,9 @@ void Node::set_user_id(fdds::Topic* t, bool writer, int16_t& user_defined_id) co
   user_defined_id = static_cast<int16_t>(id);
 }
 
-fdds::DataWriter* Node::make_writer(fdds::Topic* t, const std::string& profile,
+fdds::DataWriter* Node::make_writer(fdds::Topic* t, const std::string& asked,
                                     fdds::DataWriterListener* l) {
+  const std::string profile = writer_profile_on(options_.transport, asked);
   fdds::DataWriter* w = nullptr;
   if (options_.discovery == kDiscoveryStatic) {
     fdds::DataWriterQos qos;
