@@ -6,17 +6,25 @@
 # the namespaces, and the test subnet (10.231.0.0/24 unless HERD_NETNS_NET says otherwise) exists
 # only there. Traffic is UDP only (HERD_TRANSPORT=udp, --udp: no shared memory).
 #
-# Usage: scripts/netns-cluster.sh SCENARIO [--loss P] [--discovery simple|server]
+# Usage: scripts/netns-cluster.sh SCENARIO [--loss P] [--discovery auto|simple|server|star]
 #          [--qos reliable|best_effort] [--out DIR] [--domain N] [--build DIR]
 #          [--deadline-ms MS] [--startup-timeout S] [--log-level LEVEL] [--secure] [--keys DIR]
 #
 #   --loss P          each process namespace drops a share P (0 <= P < 1) of the UDP datagrams
 #                     leaving it (nftables, output hook, numgen random): both directions of every
 #                     link see loss P. The discovery server's own namespace is left lossless.
-#   --discovery M     simple (default; "multicast" is the same): Fast DDS simple discovery over 239.255.0.1;
+#   --discovery M     the words of herd run --discovery:
+#                     auto (default): as herd run picks it by size: star from 64 sheep, server from
+#                     16, simple below (simple with --secure);
+#                     simple ("multicast" is the same): Fast DDS simple discovery over 239.255.0.1;
 #                     server: fast-discovery-server in its own namespace, every process gets
-#                     ROS_DISCOVERY_SERVER=<its address>:11811, and multicast UDP leaving the process
-#                     namespaces is dropped (and counted), so discovery can only go through it.
+#                     ROS_DISCOVERY_SERVER=<its address>:11811;
+#                     star: the world's namespace address is the hub (--hub <world>:7399, multicast
+#                     off), and every process reads the endpoints from one static endpoint file
+#                     (DIR/static_endpoints.xml, written once by herd-static-endpoints for the
+#                     scenario and --qos; with --secure the endpoints are discovered instead).
+#                     With server and star, multicast UDP leaving the process namespaces is dropped
+#                     (and counted), so discovery can only go through the server or the hub.
 #   --qos NAME        QoS set of the per-tick topics (default: $HERD_QOS, else reliable).
 #   --out DIR         run directory (default runs/netns-<scenario>-<stamp>); logs in DIR/logs/.
 #   --domain N        DDS domain (default: $HERD_DOMAIN, else 0).
@@ -44,7 +52,7 @@ die() { echo "netns-cluster: $*" >&2; exit 2; }
 skip() { echo "netns-cluster: SKIP: $*" >&2; exit "$SKIP"; }
 
 # --- arguments ----------------------------------------------------------------------------------
-SCENARIO="" LOSS="" DISCOVERY=multicast QOS="${HERD_QOS:-reliable}" OUT="" DOMAIN="${HERD_DOMAIN:-0}"
+SCENARIO="" LOSS="" DISCOVERY=auto QOS="${HERD_QOS:-reliable}" OUT="" DOMAIN="${HERD_DOMAIN:-0}"
 BUILD="$ROOT/build" STARTUP_TIMEOUT=60 LOG_LEVEL=info DEADLINE_MS="" SECURE=0 KEYS=""
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -67,8 +75,12 @@ done
 [ -n "$SCENARIO" ] || { usage >&2; exit 2; }
 [ -f "$SCENARIO" ] || die "$SCENARIO: no such file"
 SCENARIO="$(cd "$(dirname "$SCENARIO")" && pwd)/$(basename "$SCENARIO")"
-# One vocabulary with herd run --discovery: simple (multicast) or server; "multicast" is kept.
-case "$DISCOVERY" in simple) DISCOVERY=multicast ;; multicast|server) ;; *) die "--discovery: '$DISCOVERY' is not simple or server" ;; esac
+# One vocabulary with herd run --discovery: auto, simple (multicast), server or star; "multicast" is kept.
+case "$DISCOVERY" in
+  simple) DISCOVERY=multicast ;;
+  auto|multicast|server|star) ;;
+  *) die "--discovery: '$DISCOVERY' is not auto, simple, server or star" ;;
+esac
 [[ "$DOMAIN" =~ ^[0-9]+$ ]] && [ "$DOMAIN" -le 199 ] || die "--domain: '$DOMAIN' is not in [0, 199]"
 [[ "$STARTUP_TIMEOUT" =~ ^[0-9]+([.][0-9]+)?$ ]] || die "--startup-timeout: '$STARTUP_TIMEOUT' is not a number"
 [ -z "$DEADLINE_MS" ] || [[ "$DEADLINE_MS" =~ ^[0-9]+([.][0-9]+)?$ ]] ||
@@ -80,7 +92,7 @@ if [ -n "$LOSS" ]; then
 fi
 case "$BUILD" in /*) ;; *) BUILD="$(pwd)/$BUILD" ;; esac
 BIN="$BUILD/bin"
-for b in herd herd-world herd-sheep herd-sheepdog; do
+for b in herd herd-world herd-sheep herd-sheepdog herd-static-endpoints; do
   [ -x "$BIN/$b" ] || die "$BIN/$b: not built (scripts/build.sh, or --build DIR)"
 done
 
@@ -88,21 +100,29 @@ done
 [ "$(id -u)" -eq 0 ] || skip "needs root to create network namespaces (uid $(id -u))"
 command -v ip >/dev/null 2>&1 || skip "no 'ip' command (iproute2)"
 ip netns list >/dev/null 2>&1 || skip "'ip netns' does not work here"
-NEED_NFT=0
-{ [ "$LOSS_PERMILLE" -gt 0 ] || [ "$DISCOVERY" = server ]; } && NEED_NFT=1
-[ "$NEED_NFT" -eq 0 ] || command -v nft >/dev/null 2>&1 ||
-  skip "--loss / --discovery server need nftables (apt-get install nftables)"
-if [ "$DISCOVERY" = server ]; then
-  command -v fast-discovery-server >/dev/null 2>&1 ||
-    skip "--discovery server needs fast-discovery-server (Debian package fastdds-tools)"
-fi
-
 # The sheep ids, from `herd check` (which also validates the scenario: exit 2 with its message).
 CHECK="$("$BIN/herd" check "$SCENARIO" 2>&1)" || { echo "$CHECK" >&2; exit 2; }
 mapfile -t SHEEP < <(sed -n 's/^ *sheep \([0-9][0-9]*\):.*/\1/p' <<<"$CHECK")
 [ ${#SHEEP[@]} -gt 0 ] || die "$SCENARIO: herd check lists no sheep"
 for id in "${SHEEP[@]}"; do [ "$id" -le 200 ] || die "sheep id $id: at most 200 sheep fit the test subnet"; done
 NAME="$(sed -n "s/.*scenario '\\(.*\\)' is valid.*/\\1/p" <<<"$CHECK" | head -n 1)"
+
+# auto: herd run's choice by size (herd/commands.hpp: kLargeFormationSheep 16, kStarSheep 64).
+DISCOVERY_WHY="--discovery $DISCOVERY"
+if [ "$DISCOVERY" = auto ]; then
+  if [ "$SECURE" -eq 1 ]; then DISCOVERY=multicast DISCOVERY_WHY="auto, secure: no discovery server"
+  elif [ ${#SHEEP[@]} -ge 64 ]; then DISCOVERY=star DISCOVERY_WHY="auto: ${#SHEEP[@]} >= 64 sheep"
+  elif [ ${#SHEEP[@]} -ge 16 ]; then DISCOVERY=server DISCOVERY_WHY="auto: ${#SHEEP[@]} >= 16 sheep"
+  else DISCOVERY=multicast DISCOVERY_WHY="auto: ${#SHEEP[@]} < 16 sheep"; fi
+fi
+NEED_NFT=0
+{ [ "$LOSS_PERMILLE" -gt 0 ] || [ "$DISCOVERY" = server ] || [ "$DISCOVERY" = star ]; } && NEED_NFT=1
+[ "$NEED_NFT" -eq 0 ] || command -v nft >/dev/null 2>&1 ||
+  skip "--loss / --discovery server|star need nftables (apt-get install nftables)"
+if [ "$DISCOVERY" = server ]; then
+  command -v fast-discovery-server >/dev/null 2>&1 ||
+    skip "--discovery server needs fast-discovery-server (Debian package fastdds-tools)"
+fi
 [ -n "$NAME" ] || NAME="$(basename "$SCENARIO" .yaml)"
 [ -n "$OUT" ] || OUT="$ROOT/runs/netns-$NAME-$(date +%Y%m%d-%H%M%S)"
 case "$OUT" in /*) ;; *) OUT="$(pwd)/$OUT" ;; esac
@@ -145,6 +165,7 @@ WORLD_EXTRA=()
 
 # --- the emulated network -----------------------------------------------------------------------
 NET="${HERD_NETNS_NET:-10.231.0}"   # a /24 that exists only inside these namespaces
+HUB_PORT=7399                       # the star's hub: below every domain's ports (7400 + 250 x domain)
 [[ "$NET" =~ ^[0-9]+[.][0-9]+[.][0-9]+$ ]] || die "HERD_NETNS_NET: '$NET' is not three octets (a /24)"
 P="herd$$"                          # unique per run: parallel runs never share a name
 BR_NS="$P-br"
@@ -220,7 +241,7 @@ add_rules() {
     echo "    meta l4proto udp counter comment \"udp_out\""
     [ "$LOSS_PERMILLE" -eq 0 ] ||
       echo "    meta l4proto udp numgen random mod 1000 < $LOSS_PERMILLE counter drop comment \"loss\""
-    [ "$DISCOVERY" != server ] ||
+    [ "$DISCOVERY" = multicast ] ||
       echo "    meta l4proto udp ip daddr 224.0.0.0/4 counter drop comment \"multicast\""
     echo "  }"
     echo "}"
@@ -251,18 +272,31 @@ if [ "$DISCOVERY" = server ]; then
   done
   DS_ENV=("ROS_DISCOVERY_SERVER=$DS_ADDR")
 fi
+# The star: the world's participant listens at its namespace address, every other one announces
+# itself there only; the endpoints come from one file, made here once for every process.
+STAR_ARGS=()
+if [ "$DISCOVERY" = star ]; then
+  DS_ADDR="${ADDR_OF[w]}:$HUB_PORT"
+  STAR_ARGS=(--hub "$DS_ADDR")
+  if [ "$SECURE" -eq 0 ]; then
+    "$BIN/herd-static-endpoints" --scenario "$SCENARIO" --qos "$QOS" --out "$OUT/static_endpoints.xml" \
+      >"$LOGS/static-endpoints.log" 2>&1 || { cat "$LOGS/static-endpoints.log" >&2; exit 2; }
+    STAR_ARGS+=(--discovery static --static-endpoints "$OUT/static_endpoints.xml")
+  fi
+fi
 
 # start ROLE LOGNAME ARGV...: ARGV in ROLE's namespace, output to logs/LOGNAME.log.
 start() {
   local role=$1 log=$2; shift 2
   ip netns exec "${NS_OF[$role]}" env "${DS_ENV[@]}" "${ENV_COMMON[@]}" "$@" \
     --udp --domain "$DOMAIN" --qos "$QOS" --log-level "$LOG_LEVEL" --run-id "$RUN_ID" "${SECURE_ARGS[@]}" \
+    "${STAR_ARGS[@]}" \
     >"$LOGS/$log.log" 2>&1 &
   PID_OF[$role]=$!
 }
 
 echo "netns-cluster: $NAME, ${#SHEEP[@]} sheep, one namespace each (prefix $P-), subnet $NET.0/24"
-echo "  discovery $DISCOVERY${DS_ADDR:+ ($DS_ADDR)}, qos $QOS, domain $DOMAIN, UDP only," \
+echo "  discovery $DISCOVERY${DS_ADDR:+ ($DS_ADDR)} ($DISCOVERY_WHY), qos $QOS, domain $DOMAIN, UDP only," \
   "loss ${LOSS:-0} per datagram leaving each process"
 echo "  world $NET.10, sheepdog $NET.11, sheep N $NET.(20+N); run directory $OUT"
 [ "$SECURE" -eq 0 ] || echo "  DDS Security: every process with its own identity from $KEYS"
@@ -374,7 +408,7 @@ if udp:
     line = "network (nft)     {} UDP datagrams left the process namespaces".format(udp)
     if loss_set > 0:
         line += ", {} dropped for loss ({:.3f}, set {:.3f})".format(dropped, dropped / udp, loss_set)
-    if os.environ["DISCOVERY"] == "server":
+    if os.environ["DISCOVERY"] in ("server", "star"):
         line += ", {} multicast dropped".format(mcast)
     print(line)
 udp_in, in_err, rcvbuf, noport = (int(os.environ[k]) for k in ("UDP_IN", "UDP_INERR", "UDP_RCVBUF", "UDP_NOPORT"))
