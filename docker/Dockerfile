@@ -1,5 +1,6 @@
 # herd: one image for every role; the command picks it:
 #   herd-world --scenario FILE --out DIR | herd-sheep --id N | herd-sheepdog | fast-discovery-server
+# (herd-static-endpoints writes the static endpoint file of the star in each container)
 # Build from the repository root:  docker build -f docker/Dockerfile -t herd .
 # (docker/README.md: compose on one machine, one service per host across several.)
 
@@ -30,7 +31,7 @@ ENV CCACHE_DIR=/ccache
 RUN --mount=type=cache,target=/ccache \
     cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHERD_WITH_TESTS=OFF -DHERD_WITH_PYTHON=OFF \
           -DCMAKE_CXX_COMPILER_LAUNCHER=ccache >/dev/null \
- && cmake --build build -j"$(nproc)" --target herd herd-world herd-sheep herd-sheepdog herd-pingpong \
+ && cmake --build build -j"$(nproc)" --target herd herd-world herd-sheep herd-sheepdog herd-pingpong herd-static-endpoints \
  && (ccache --show-stats | grep -Ei 'hits|misses' || true)
 
 # --- runtime: the shared libraries the binaries link, nothing else ----------------------------
@@ -47,7 +48,8 @@ COPY scenarios/ /herd/scenarios/
 # The binaries find their profiles at <bin>/../share/herd/herd_profiles.xml.
 COPY --from=build /src/build/share/herd/ /usr/local/share/herd/
 COPY --from=build /src/build/bin/herd /src/build/bin/herd-world /src/build/bin/herd-sheep \
-                  /src/build/bin/herd-sheepdog /src/build/bin/herd-pingpong /usr/local/bin/
+                  /src/build/bin/herd-sheepdog /src/build/bin/herd-pingpong \
+                  /src/build/bin/herd-static-endpoints /usr/local/bin/
 # Containers and hosts share no memory: UDP only (participant profile herd_participant, the default).
 ENV HERD_TRANSPORT=udp
 WORKDIR /herd

@@ -3,7 +3,10 @@
 # one herd image (docker/Dockerfile), UDP only:
 #   ConfigMap NAME-scenario        the scenario file, mounted read-only into the world
 #   Deployment + Service NAME-discovery   a Fast DDS discovery server (UDP 11811); every process
-#                                  gets ROS_DISCOVERY_SERVER=<address>:11811
+#                                  gets ROS_DISCOVERY_SERVER=<address>:11811 (--discovery server)
+#   Service NAME-world             under the star: the world's hub port (UDP 7399); the world
+#                                  listens at its pod IP, every other process gets
+#                                  HERD_HUB=<hub address>:7399 (--discovery star)
 #   PersistentVolumeClaim NAME-runs       the world's outputs, in NAME-runs:/<NAME>-<scenario>/
 #   Job NAME-world                 the world (backoffLimit 0: a failed run is not run again)
 #   Deployment NAME-sheepdog, and per sheep a Deployment NAME-sheep-N (or, with --sheep
@@ -11,8 +14,17 @@
 #
 # Usage: scripts/gen-k8s.sh SCENARIO [--discovery server|simple] [options] > herd.yaml
 #        scripts/gen-k8s.sh --collector [--name NAME] [--image IMAGE] > collect.yaml
-#   --discovery M            server (default; pod networks rarely carry multicast), or simple ("multicast")
-#                            (no server objects; only for a pod network that carries multicast)
+#   --discovery M            the words of herd run --discovery: auto (default): star from 64 sheep,
+#                            server below (pod networks rarely carry multicast);
+#                            server: a discovery server; simple ("multicast"): no server objects, only
+#                            for a pod network that carries multicast;
+#                            star: the world's participant is the hub, multicast off, and every
+#                            container writes the run's static endpoint file (herd-static-endpoints
+#                            --sheep N --qos Q, which depends on nothing else) before it starts
+#   --hub-address HOST       under the star, the world as the agents dial it (default NAME-world,
+#                            the Service's DNS name, resolved by each process at start)
+#   --qos NAME               under the star: every process's QoS set (HERD_QOS) and the static
+#                            endpoint file's; default reliable_large from 16 sheep, else reliable
 #   --discovery-address HOST the server's address as the processes dial it (default NAME-discovery,
 #                            the Service's DNS name); podman kube play, which has no Services,
 #                            needs the pod's name: NAME-discovery-pod-0
@@ -35,12 +47,14 @@ set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 die() { echo "gen-k8s: $*" >&2; exit 2; }
 
-SCENARIO="" DISCOVERY=server DS_ADDR="" IMAGE="herd:latest" PULL=IfNotPresent NAME=herd DOMAIN=0
+SCENARIO="" DISCOVERY=auto DS_ADDR="" HUB_ADDR="" QOS="" IMAGE="herd:latest" PULL=IfNotPresent NAME=herd DOMAIN=0
 WORLD=job SHEEP=deployments TIMEOUT=300 STORAGE=1Gi COLLECTOR=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --discovery) DISCOVERY="${2:?--discovery needs a value}"; shift 2 ;;
     --discovery-address) DS_ADDR="${2:?--discovery-address needs a host}"; shift 2 ;;
+    --hub-address) HUB_ADDR="${2:?--hub-address needs a host}"; shift 2 ;;
+    --qos) QOS="${2:?--qos needs a value}"; shift 2 ;;
     --image) IMAGE="${2:?--image needs a value}"; shift 2 ;;
     --pull-policy) PULL="${2:?--pull-policy needs a value}"; shift 2 ;;
     --name) NAME="${2:?--name needs a value}"; shift 2 ;;
@@ -58,7 +72,8 @@ done
 # Object names are DNS labels; NAME-sheep-N-pod-0 (podman's pod name) must stay within 63.
 [[ "$NAME" =~ ^[a-z]([-a-z0-9]{0,30}[a-z0-9])?$ ]] || die "--name: '$NAME' is not a DNS label of at most 32 characters"
 # One vocabulary with herd run --discovery: server or simple (multicast); "multicast" is kept.
-case "$DISCOVERY" in simple) DISCOVERY=multicast ;; server|multicast) ;; *) die "--discovery: '$DISCOVERY' is not server or simple" ;; esac
+case "$DISCOVERY" in simple) DISCOVERY=multicast ;; auto|server|multicast|star) ;; *) die "--discovery: '$DISCOVERY' is not auto, server, simple or star" ;; esac
+[ -z "$QOS" ] || [[ "$QOS" =~ ^[a-z_]+$ ]] || die "--qos: '$QOS' is not a QoS set name"
 case "$WORLD" in job|pod) ;; *) die "--world: '$WORLD' is not job or pod" ;; esac
 case "$SHEEP" in deployments|statefulset) ;; *) die "--sheep: '$SHEEP' is not deployments or statefulset" ;; esac
 case "$PULL" in Always|IfNotPresent|Never) ;; *) die "--pull-policy: '$PULL' is not Always, IfNotPresent or Never" ;; esac
@@ -66,6 +81,9 @@ case "$PULL" in Always|IfNotPresent|Never) ;; *) die "--pull-policy: '$PULL' is 
 [[ "$TIMEOUT" =~ ^[0-9]+$ ]] || die "--startup-timeout: '$TIMEOUT' is not a whole number of seconds"
 [ -z "$DS_ADDR" ] || [[ "$DS_ADDR" =~ ^[A-Za-z0-9.-]+$ ]] || die "--discovery-address: '$DS_ADDR' is not a host name or an IPv4 address"
 [ -n "$DS_ADDR" ] || DS_ADDR="$NAME-discovery"
+[ -z "$HUB_ADDR" ] || [[ "$HUB_ADDR" =~ ^[A-Za-z0-9.-]+$ ]] || die "--hub-address: '$HUB_ADDR' is not a host name or an IPv4 address"
+[ -n "$HUB_ADDR" ] || HUB_ADDR="$NAME-world"
+HUB_PORT=7399  # the star's hub: below every domain's ports (7400 + 250 x domain)
 
 labels() {  # labels COMPONENT INDENT
   printf '%*sapp.kubernetes.io/name: herd\n%*sapp.kubernetes.io/instance: %s\n%*sapp.kubernetes.io/component: %s\n' \
@@ -111,6 +129,34 @@ if [ "$SHEEP" = statefulset ]; then
   done
 fi
 RUN_DIR="/herd/run/$NAME-$SCEN_NAME"
+# auto: the star from 64 sheep as herd run picks it (herd/commands.hpp kStarSheep), a server below.
+if [ "$DISCOVERY" = auto ]; then
+  if [ ${#IDS[@]} -ge 64 ]; then DISCOVERY=star; else DISCOVERY=server; fi
+fi
+MAX_ID="${IDS[-1]}"  # ascending: the static endpoint file covers ids 1..MAX_ID
+if [ "$DISCOVERY" = star ]; then
+  [ -n "$QOS" ] || { [ ${#IDS[@]} -ge 16 ] && QOS=reliable_large || QOS=reliable; }
+fi
+# hub_port: under the star, the world container's hub port (what Service NAME-world forwards to).
+hub_port() {
+  [ "$DISCOVERY" = star ] || return 0
+  echo "          ports:"
+  echo "            - {name: hub, containerPort: $HUB_PORT, protocol: UDP}"
+}
+# static_first: under the star, the shell command that writes the static endpoint file first.
+static_first() {
+  [ "$DISCOVERY" != star ] ||
+    printf '%s' "herd-static-endpoints --sheep $MAX_ID --qos \"\$HERD_QOS\" --out \"\$HERD_STATIC_ENDPOINTS\" >/dev/null && "
+}
+# starts PROGRAM: the head of a command list; under the star the container first writes the static
+# endpoint file, then execs the program with the rest of the list.
+starts() {
+  if [ "$DISCOVERY" = star ]; then
+    echo "[sh, -c, '$(static_first)exec \"\$0\" \"\$@\"', $1"
+  else
+    echo "[$1"
+  fi
+}
 
 # The environment every herd process gets, at INDENT 10 (a container's env list).
 env_block() {
@@ -119,8 +165,21 @@ env_block() {
             - {name: HERD_DOMAIN, value: "$DOMAIN"}
             - {name: HERD_TRANSPORT, value: udp}
 EOF
-  [ "$DISCOVERY" = multicast ] ||
+  [ "$DISCOVERY" != server ] ||
     echo "            - {name: ROS_DISCOVERY_SERVER, value: \"$DS_ADDR:11811\"}"
+  [ "$DISCOVERY" != star ] || cat <<EOF
+            - {name: HERD_QOS, value: $QOS}
+            - {name: HERD_DISCOVERY, value: static}
+            - {name: HERD_STATIC_ENDPOINTS, value: /tmp/herd-static-endpoints.xml}
+EOF
+  [ "$DISCOVERY" != star ] || [ "${1:-}" = world ] ||
+    echo "            - {name: HERD_HUB, value: \"$HUB_ADDR:$HUB_PORT\"}"
+  # The world listens at its own pod IP (a Service's address is on no interface of the pod).
+  [ "$DISCOVERY" != star ] || [ "${1:-}" != world ] || cat <<EOF
+            - name: POD_IP
+              valueFrom: {fieldRef: {fieldPath: status.podIP}}
+            - {name: HERD_HUB, value: "\$(POD_IP):$HUB_PORT"}
+EOF
 }
 # deployment NAME COMPONENT ARGS-FLOW-LIST: one replica of the herd image running ARGS.
 deployment() {
@@ -153,8 +212,8 @@ EOF
 
 cat <<EOF
 # herd: scenario '$SCEN_NAME' (${#IDS[@]} sheep) with one pod per process, UDP only, DDS domain $DOMAIN,
-# discovery: $( [ "$DISCOVERY" = server ] && echo "server at $DS_ADDR:11811" || echo multicast).
-# Generated by: scripts/gen-k8s.sh $SCENARIO --discovery $DISCOVERY --name $NAME --image $IMAGE --world $WORLD --sheep $SHEEP
+# discovery: $(case "$DISCOVERY" in server) echo "server at $DS_ADDR:11811" ;; star) echo "star around the world at $HUB_ADDR:$HUB_PORT, static endpoints, QoS set $QOS" ;; *) echo multicast ;; esac).
+# Generated by: scripts/gen-k8s.sh $SCENARIO --discovery $DISCOVERY$( [ "$DISCOVERY" != star ] || echo " --qos $QOS") --name $NAME --image $IMAGE --world $WORLD --sheep $SHEEP
 #   kubectl apply -f <this file>
 #   kubectl logs -f job/$NAME-world      (the world's output, until it ends; then its exit status:)
 #   kubectl get pod -l app.kubernetes.io/instance=$NAME,app.kubernetes.io/component=world \\
@@ -204,6 +263,22 @@ spec:
 EOF
 fi
 
+if [ "$DISCOVERY" = star ]; then
+  cat <<EOF
+---
+apiVersion: v1
+kind: Service
+metadata:
+  name: $NAME-world
+  labels:
+$(labels world 4)
+spec:
+  selector: {app.kubernetes.io/instance: $NAME, app.kubernetes.io/component: world}
+  ports:
+    - {name: hub, port: $HUB_PORT, targetPort: $HUB_PORT, protocol: UDP}
+EOF
+fi
+
 # The world: a Job (a run to completion) or a bare Pod.
 WORLD_POD_SPEC="$(cat <<EOF
       restartPolicy: Never
@@ -211,9 +286,10 @@ WORLD_POD_SPEC="$(cat <<EOF
         - name: world
           image: $IMAGE
           imagePullPolicy: $PULL
-          command: [herd-world, --scenario, /herd/scenario/scenario.yaml, --out, $RUN_DIR, --udp,
+          command: $(starts herd-world), --scenario, /herd/scenario/scenario.yaml, --out, $RUN_DIR, --udp,
                     --startup-timeout, "$TIMEOUT"]
-$(env_block)
+$(env_block world)
+$(hub_port)
           volumeMounts:
             - {name: scenario, mountPath: /herd/scenario, readOnly: true}
             - {name: runs, mountPath: /herd/run}
@@ -256,11 +332,11 @@ $(sed 's/^  //' <<<"$WORLD_POD_SPEC")
 EOF
 fi
 
-deployment "$NAME-sheepdog" sheepdog "[herd-sheepdog, --udp, --wait, \"$TIMEOUT\"]"
+deployment "$NAME-sheepdog" sheepdog "$(starts herd-sheepdog), --udp, --wait, \"$TIMEOUT\"]"
 
 if [ "$SHEEP" = deployments ]; then
   for id in "${IDS[@]}"; do
-    deployment "$NAME-sheep-$id" sheep "[herd-sheep, --id, \"$id\", --udp, --wait, \"$TIMEOUT\"]"
+    deployment "$NAME-sheep-$id" sheep "$(starts herd-sheep), --id, \"$id\", --udp, --wait, \"$TIMEOUT\"]"
   done
 else
   cat <<EOF
@@ -297,7 +373,7 @@ $(labels sheep 8)
           image: $IMAGE
           imagePullPolicy: $PULL
           # The pod is NAME-sheep-<ordinal>; sheep ids are 1..N. (\$\$ is a literal \$ for the kubelet.)
-          command: [sh, -c, 'exec herd-sheep --id "\$\$((\${HOSTNAME##*-} + 1))" --udp --wait $TIMEOUT']
+          command: [sh, -c, '$(static_first)exec herd-sheep --id "\$\$((\${HOSTNAME##*-} + 1))" --udp --wait $TIMEOUT']
 $(env_block)
 EOF
 fi

@@ -179,6 +179,9 @@ STATUS=3
 cleanup() {
   [ "$CLEANED" -eq 0 ] || return 0
   CLEANED=1
+  # A second signal (timeout sends TERM to the child and to its whole group) must not cut the
+  # cleanup short: a large run's namespaces take seconds to remove.
+  trap '' INT TERM
   set +e
   local ns pids i
   # Leftover processes first (TERM, then KILL after 3 s), then nft tables, links, namespaces.

@@ -5,7 +5,12 @@
 # id, from the one image, UDP only, on the same domain; the processes dial the discovery Service,
 # which selects the server's pod; the world (a Job, or a Pod with --world pod) mounts the scenario
 # ConfigMap where --scenario points and the claim where --out points; the ConfigMap holds the
-# scenario file itself. Bad arguments exit 2. Exit 77 when python3-yaml is missing.
+# scenario file itself. Under the star (--discovery star, and auto at 64 sheep): a Service
+# NAME-world selects the world's pod on UDP 7399, the world's hub is its pod IP (downward API), every
+# other process's hub is NAME-world:7399, nobody has a discovery server, and every container's
+# command first writes the static endpoint file, the same bytes herd-static-endpoints writes for
+# the scenario (run here with the build's herd-static-endpoints when it is built). Bad arguments
+# exit 2. Exit 77 when python3-yaml is missing.
 # Usage: k8s_manifests_test.sh SOURCE_DIR BUILD_DIR
 set -uo pipefail
 SRC="${1:?usage: k8s_manifests_test.sh SOURCE_DIR BUILD_DIR}"
@@ -18,11 +23,12 @@ WORK="$BUILD/test-runs/containers/k8s-manifests"
 rm -rf "$WORK"
 mkdir -p "$WORK"
 
-# check FILE SCENARIO SHEEP DISCOVERY(server|multicast) WORLD(job|pod) SHEEPKIND(deployments|statefulset)
+# check FILE SCENARIO SHEEP DISCOVERY(server|multicast|star) WORLD(job|pod) SHEEPKIND(deployments|statefulset)
 check() {
-  "$PYTHON" - "$@" <<'PY' || fail "$(basename "$1"): see above"
-import sys, yaml, os
+  "$PYTHON" - "$@" "$BUILD/bin/herd-static-endpoints" "$WORK" <<'PY' || fail "$(basename "$1"): see above"
+import sys, yaml, os, shlex, subprocess, filecmp
 path, scen, n, ds, world_kind, sheep_kind = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4], sys.argv[5], sys.argv[6]
+tool, work = sys.argv[7], sys.argv[8]
 docs = [d for d in yaml.safe_load_all(open(path)) if d]
 errors = []
 by = {}
@@ -42,7 +48,25 @@ def container(d):
         errors.append("%s: %d containers" % (d["metadata"]["name"], len(cs)))
     return cs[0]
 def env(c):
-    return {e["name"]: e["value"] for e in c.get("env") or []}
+    return {e["name"]: e.get("value", e.get("valueFrom")) for e in c.get("env") or []}
+def unwrap(cmd):
+    # Under the star: [sh, -c, 'herd-static-endpoints ... && exec "$0" "$@"', PROGRAM, ARGS...].
+    return cmd[3:] if cmd[:2] == ["sh", "-c"] and len(cmd) > 3 else cmd
+static_checked = []
+def check_static(proc, script, c):
+    # The container's own shell line, with the build's tool: the file must be the scenario's.
+    if "herd-static-endpoints --sheep" not in script:
+        errors.append(proc + ": the command does not write the static endpoint file first: " + script); return
+    if not os.access(tool, os.X_OK) or static_checked: return
+    mine, ref = os.path.join(work, "static-" + proc + ".xml"), os.path.join(work, "static-ref.xml")
+    e = dict(os.environ, HERD_QOS=env(c)["HERD_QOS"], HERD_STATIC_ENDPOINTS=mine,
+             PATH=os.path.dirname(tool) + ":" + os.environ["PATH"], HOSTNAME="herd-sheep-0")
+    line = script.replace("$$", "$").split("exec ")[0] + "true"
+    subprocess.run(["sh", "-c", line], env=e, check=False)
+    subprocess.run([tool, "--scenario", scen, "--qos", env(c)["HERD_QOS"], "--out", ref], check=True, stdout=subprocess.DEVNULL)
+    if not os.path.exists(mine) or not filecmp.cmp(mine, ref, shallow=False):
+        errors.append(proc + ": the static endpoint file its command writes is not the scenario's")
+    static_checked.append(proc)
 name = "herd"
 images = set()
 procs = {}
@@ -57,8 +81,8 @@ if world is not None:
     if pod_spec(world).get("restartPolicy") != "Never":
         errors.append("the world's pod restarts")
     c = container(world)
-    cmd = [str(x) for x in c["command"]]
-    procs["world"] = (c, cmd)
+    cmd = unwrap([str(x) for x in c["command"]])
+    procs["world"] = (c, [str(x) for x in c["command"]])
     mounts = {m["name"]: m for m in c.get("volumeMounts") or []}
     vols = {v["name"]: v for v in pod_spec(world).get("volumes") or []}
     scen_path, out_path = cmd[cmd.index("--scenario") + 1], cmd[cmd.index("--out") + 1]
@@ -75,8 +99,8 @@ if sheep_kind == "deployments":
     for i in range(1, n + 1):
         d = one("Deployment", "%s-sheep-%d" % (name, i))
         if d:
-            c = container(d); cmd = [str(x) for x in c["command"]]
-            procs["sheep-%d" % i] = (c, cmd)
+            c = container(d); cmd = unwrap([str(x) for x in c["command"]])
+            procs["sheep-%d" % i] = (c, [str(x) for x in c["command"]])
             if cmd[:1] != ["herd-sheep"] or cmd[cmd.index("--id") + 1] != str(i):
                 errors.append("sheep-%d: command %s" % (i, cmd))
     if by.get("StatefulSet"): errors.append("a StatefulSet besides the Deployments")
@@ -88,7 +112,7 @@ else:
         svc = one("Service", s["spec"]["serviceName"])
         c = container(s); procs["sheep"] = (c, [str(x) for x in c["command"]])
         # The id from the ordinal, as the pod's shell computes it (the kubelet turns $$ into $).
-        script = procs["sheep"][1][-1].replace("$$", "$")
+        script = procs["sheep"][1][-1].replace("$$", "$").split("&& ")[-1]  # the star's file first
         for ordinal in (0, n - 1):
             out = os.popen("HOSTNAME=%s-sheep-%d sh -c %s" % (name, ordinal, "'" + script.replace("exec herd-sheep", "echo") + "'")).read().split()
             if out[:2] != ["--id", str(ordinal + 1)]:
@@ -109,7 +133,19 @@ if ds == "server":
         port = svc["spec"]["ports"][0]
         if port["port"] != 11811 or port.get("protocol") != "UDP": errors.append("the Service is not UDP 11811")
 elif disc or any(d["metadata"]["name"] == name + "-discovery" for d in by.get("Service", [])):
-    errors.append("discovery server objects with --discovery multicast")
+    errors.append("discovery server objects with --discovery " + ds)
+hub_svc = [d for d in by.get("Service", []) if d["metadata"]["name"] == name + "-world"]
+if ds == "star":
+    svc = one("Service", name + "-world")
+    if svc and world is not None:
+        labels = (world["metadata"] if world_kind == "pod" else world["spec"]["template"]["metadata"])["labels"]
+        if any(labels.get(k) != v for k, v in svc["spec"]["selector"].items()):
+            errors.append("the world's Service does not select the world's pod")
+        port = svc["spec"]["ports"][0]
+        if port["port"] != 7399 or port["targetPort"] != 7399 or port.get("protocol") != "UDP":
+            errors.append("the world's Service is not UDP 7399")
+elif hub_svc:
+    errors.append("a hub Service without the star")
 for p, (c, cmd) in procs.items():
     images.add(c["image"])
     e = env(c)
@@ -117,7 +153,20 @@ for p, (c, cmd) in procs.items():
     if e.get("HERD_DOMAIN") != "7": errors.append(p + ": HERD_DOMAIN %s, expected 7" % e.get("HERD_DOMAIN"))
     if ds == "server" and e.get("ROS_DISCOVERY_SERVER") != name + "-discovery:11811":
         errors.append(p + ": ROS_DISCOVERY_SERVER %s, expected the Service %s-discovery:11811" % (e.get("ROS_DISCOVERY_SERVER"), name))
-    if ds == "multicast" and "ROS_DISCOVERY_SERVER" in e: errors.append(p + ": ROS_DISCOVERY_SERVER with multicast")
+    if ds != "server" and "ROS_DISCOVERY_SERVER" in e: errors.append(p + ": ROS_DISCOVERY_SERVER with " + ds)
+    if ds != "star":
+        if "HERD_HUB" in e or cmd[:1] == ["sh"] and "static" in cmd[-1]: errors.append(p + ": a hub or static endpoints without the star")
+        continue
+    want_hub = "$(POD_IP):7399" if p == "world" else name + "-world:7399"
+    if e.get("HERD_HUB") != want_hub: errors.append(p + ": HERD_HUB %s, expected %s" % (e.get("HERD_HUB"), want_hub))
+    if p == "world":
+        names = [x["name"] for x in c["env"]]
+        pod_ip = e.get("POD_IP") or {}
+        if pod_ip.get("fieldRef", {}).get("fieldPath") != "status.podIP" or names.index("POD_IP") > names.index("HERD_HUB"):
+            errors.append("world: POD_IP is not its pod IP defined before HERD_HUB")
+    if e.get("HERD_DISCOVERY") != "static" or not e.get("HERD_STATIC_ENDPOINTS"):
+        errors.append(p + ": not HERD_DISCOVERY=static with HERD_STATIC_ENDPOINTS")
+    check_static(p, cmd[2] if cmd[:2] == ["sh", "-c"] else "", c)
 if images != {"registry.example/herd:1"}: errors.append("images %s, expected only registry.example/herd:1" % sorted(images))
 if errors:
     print("\n".join("  " + os.path.basename(path) + ": " + e for e in errors)); sys.exit(1)
@@ -134,6 +183,17 @@ LARGE="$SRC/scenarios/large_formation.yaml" OPEN="$SRC/scenarios/open_field.yaml
 gen large.yaml "$LARGE" && check "$WORK/large.yaml" "$LARGE" 9 server job deployments
 gen large-sts.yaml "$LARGE" --sheep statefulset && check "$WORK/large-sts.yaml" "$LARGE" 9 server job statefulset
 gen open-mc.yaml "$OPEN" --discovery multicast --world pod && check "$WORK/open-mc.yaml" "$OPEN" 4 multicast pod deployments
+gen open-star.yaml "$OPEN" --discovery star && check "$WORK/open-star.yaml" "$OPEN" 4 star job deployments
+gen large-star-sts.yaml "$LARGE" --discovery star --world pod --sheep statefulset &&
+  check "$WORK/large-star-sts.yaml" "$LARGE" 9 star pod statefulset
+# auto: the star from 64 sheep (a generated formation, when the build has herd).
+if [ -x "$BUILD/bin/herd" ] && "$BUILD/bin/herd" generate --sheep 64 --out "$WORK/sheep64.yaml" >/dev/null; then
+  gen auto64.yaml "$WORK/sheep64.yaml" && check "$WORK/auto64.yaml" "$WORK/sheep64.yaml" 64 star job deployments
+  gen auto9.yaml "$LARGE" && grep -q "^# discovery: server" "$WORK/auto9.yaml" ||
+    fail "auto below 64 sheep is not the discovery server"
+else
+  echo "not checked: auto at 64 sheep ($BUILD/bin/herd is not built)"
+fi
 
 # Bad input: exit 2 and a message naming what is wrong.
 bad() {  # bad WORD ARGS...: gen-k8s.sh ARGS exits 2 with WORD in its message
@@ -148,5 +208,6 @@ bad "ids 1..N" "$WORK/gap.yaml" --sheep statefulset
 bad "no such file" "$WORK/none.yaml"
 bad "--name" "$OPEN" --name Bad_Name
 bad "--discovery" "$OPEN" --discovery broadcast
+bad "--hub-address" "$OPEN" --discovery star --hub-address "bad host"
 bad "--domain" "$OPEN" --domain 500
 finish "$TEST_NAME"

@@ -9,6 +9,7 @@
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastrtps/utils/IPLocator.h>
 
 #include <gtest/gtest.h>
 
@@ -69,12 +70,21 @@ TEST_F(NodeTest, UnderTheStarTheHubIsFoundThroughItsAddressAndNotByMulticast) {
 }
 
 TEST_F(NodeTest, AHubThatIsNotAddressAndPortIsRefused) {
-  for (const char* bad : {"127.0.0.1", "127.0.0.1:", "127.0.0.1:0", "127.0.0.1:70000", "localhost:7410", ":7410"}) {
+  for (const char* bad : {"127.0.0.1", "127.0.0.1:", "127.0.0.1:0", "127.0.0.1:70000", ":7410",
+                          "no-such-host.invalid:7410", "10.0.0.300:7410"}) {
     NodeOptions options;
     options.hub = bad;
     EXPECT_THROW(Node(183, "herd-test-bad-hub", options), DdsError) << bad;
   }
   EXPECT_EQ(udp_locator("10.0.0.5:7900", "hub").port, 7900u);
+}
+
+// A compose service or a k8s Service is a name: resolved at start to the address it stands for.
+TEST_F(NodeTest, AHubNamedByHostIsResolvedToItsAddress) {
+  using eprosima::fastrtps::rtps::IPLocator;
+  const auto l = udp_locator("localhost:7900", "hub");
+  EXPECT_EQ(IPLocator::ip_to_string(l), "127.0.0.1");
+  EXPECT_EQ(l.port, 7900u);
 }
 
 // The QoS set is checked after the participant exists: the failure must delete it.

@@ -61,6 +61,13 @@ add_test(NAME netns_cluster
 set_tests_properties(netns_cluster PROPERTIES
   LABELS integration RUN_SERIAL TRUE TIMEOUT 600 SKIP_RETURN_CODE 77)
 
+# The unicast star across namespaces (netns-cluster.sh --discovery star and auto at 64 sheep):
+# the world's address the hub, static endpoints, multicast dropped; with 20 % loss too.
+add_test(NAME netns_star
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_star_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(netns_star PROPERTIES
+  LABELS integration RUN_SERIAL TRUE TIMEOUT 600 SKIP_RETURN_CODE 77)
+
 # The generated compose files: one service per process, valid for docker-compose (or, without it,
 # for python3-yaml). No container is started.
 add_test(NAME compose_file

@@ -7,6 +7,10 @@
 # python3-yaml (the output says which ran). Also: docker/compose.yaml,
 # docker/compose.discovery.yaml and docker/compose.secure.yaml are what gen-compose.sh makes for
 # open_field today, and a --secure file mounts into each service only its own identity folder.
+# Under the star (--discovery star, and auto at 64 sheep): every service's hub is world:7399, every
+# agent starts after the world, no discovery server, and every container's command first writes
+# the static endpoint file: the same bytes herd-static-endpoints writes for the scenario (run here
+# with the build's herd-static-endpoints when it is built).
 # No container is started. Exit 77 when neither docker-compose nor python3-yaml is there.
 # Usage: compose_test.sh SOURCE_DIR BUILD_DIR
 set -uo pipefail
@@ -46,9 +50,10 @@ if [ -x "$BUILD/bin/herd" ]; then
     fail "the 8-sheep scenario is not valid: $("$BUILD/bin/herd" check "$WORK/formation_8.yaml" 2>&1 | head -n 3)"
 fi
 
-# check FILE SHEEP DISCOVERY(0|1): validates one compose file.
+# check FILE SHEEP DISCOVERY(0|1|star) [SCENARIO]: validates one compose file.
 check() {
-  local file=$1 sheep=$2 ds=$3 expect=$(( $2 + 2 + $3 ))
+  local file=$1 sheep=$2 ds=$3 scen=${4:-} expect=$(( $2 + 2 ))
+  [ "$ds" != 1 ] || expect=$(( expect + 1 ))
   local base resolved err
   base="$(basename "$1" .yaml)"
   resolved="$WORK/$base.resolved.yaml" err="$WORK/$base.err"
@@ -65,9 +70,11 @@ check() {
     cp "$file" "$resolved"
   fi
   [ "$HAVE_YAML" -eq 1 ] || { echo "ok   $(basename "$file"): $expect services (docker-compose)"; return; }
-  "$PYTHON" - "$resolved" "$sheep" "$ds" "$( [ "$HAVE_COMPOSE" -eq 1 ] && echo resolved || echo raw)" <<'EOF' || fail "$(basename "$file"): structure"
-import re, sys, yaml
+  "$PYTHON" - "$resolved" "$sheep" "$ds" "$( [ "$HAVE_COMPOSE" -eq 1 ] && echo resolved || echo raw)" \
+    "$scen" "$BUILD/bin/herd-static-endpoints" "$WORK" <<'EOF' || fail "$(basename "$file"): structure"
+import filecmp, os, re, subprocess, sys, yaml
 path, sheep, ds, raw = sys.argv[1], int(sys.argv[2]), sys.argv[3] == "1", sys.argv[4] == "raw"
+star, scen, tool, work = sys.argv[3] == "star", sys.argv[5], sys.argv[6], sys.argv[7]
 text = open(path).read()
 if raw:  # not resolved by docker-compose: apply ${VAR:-default} with the defaults
     text = re.sub(r"\$\{(\w+)(?::?-([^}]*))?\}", lambda m: m.group(2) or "", text)
@@ -85,9 +92,37 @@ def env(svc):
     if isinstance(e, list):
         e = dict(x.split("=", 1) for x in e)
     return e
-def cmd(svc):
+def full_cmd(svc):
     c = svc.get("command") or []
     return c.split() if isinstance(c, str) else [str(x) for x in c]
+def cmd(svc):  # the program and its arguments, without the star's [sh, -c, SCRIPT] in front
+    c = full_cmd(svc)
+    return c[3:] if c[:2] == ["sh", "-c"] else c
+static_checked = []
+def check_star(name, svc, e):
+    if str(e.get("HERD_HUB")) != "world:7399":
+        errors.append(name + ": HERD_HUB %s, expected world:7399" % e.get("HERD_HUB"))
+    if name != "world" and "world" not in (svc.get("depends_on") or []):
+        errors.append(name + ": does not start after the world (it resolves the world's name)")
+    if str(e.get("HERD_DISCOVERY")) != "static" or not e.get("HERD_STATIC_ENDPOINTS"):
+        errors.append(name + ": not HERD_DISCOVERY=static with HERD_STATIC_ENDPOINTS")
+        return
+    c = full_cmd(svc)
+    if c[:2] != ["sh", "-c"] or "herd-static-endpoints --sheep" not in c[2]:
+        errors.append(name + ": the command does not write the static endpoint file first")
+        return
+    if static_checked or not scen or not os.access(tool, os.X_OK):
+        return
+    # The container's shell line with the build's tool must write the scenario's own file.
+    mine, ref = os.path.join(work, "static-" + name + ".xml"), os.path.join(work, "static-ref.xml")
+    env_ = dict(os.environ, HERD_QOS=str(e["HERD_QOS"]), HERD_STATIC_ENDPOINTS=mine,
+                PATH=os.path.dirname(tool) + ":" + os.environ["PATH"])
+    subprocess.run(["sh", "-c", c[2].replace("$$", "$").split("exec ")[0] + "true"], env=env_)
+    subprocess.run([tool, "--scenario", scen, "--qos", str(e["HERD_QOS"]), "--out", ref], check=True,
+                   stdout=subprocess.DEVNULL)
+    if not os.path.exists(mine) or not filecmp.cmp(mine, ref, shallow=False):
+        errors.append(name + ": the static endpoint file its command writes is not the scenario's")
+    static_checked.append(name)
 for name, svc in services.items():
     c = cmd(svc)
     if name == "discovery":
@@ -103,6 +138,10 @@ for name, svc in services.items():
         errors.append(name + ": no ROS_DISCOVERY_SERVER")
     if not ds and "ROS_DISCOVERY_SERVER" in e:
         errors.append(name + ": ROS_DISCOVERY_SERVER without --discovery-server")
+    if star:
+        check_star(name, svc, e)
+    elif "HERD_HUB" in e or "HERD_DISCOVERY" in e:
+        errors.append(name + ": a hub or static endpoints without the star")
     nets = svc.get("networks") or []
     if "herd" not in (list(nets) if isinstance(nets, (list, dict)) else []):
         errors.append(name + ": not on the herd network")
@@ -128,8 +167,9 @@ for name, svc in services.items():
 if errors:
     print("\n".join("  " + e for e in errors))
     sys.exit(1)
-print("ok   %s: %d services (%d sheep + world + sheepdog%s)" % (
-    path.split("/")[-1].replace(".resolved.yaml", ".yaml"), len(services), sheep, " + discovery" if ds else ""))
+print("ok   %s: %d services (%d sheep + world + sheepdog%s)%s" % (
+    path.split("/")[-1].replace(".resolved.yaml", ".yaml"), len(services), sheep, " + discovery" if ds else "",
+    ", the star" + (", static endpoint file checked" if static_checked else "") if star else ""))
 EOF
 }
 
@@ -146,6 +186,18 @@ check "$WORK/large_formation.yaml" 9 0
 check "$WORK/large_formation.discovery.yaml" 9 1
 check "$WORK/formation_8.compose.yaml" 8 0
 check "$WORK/formation_8.discovery.yaml" 8 1
+
+# The star: by name, and auto at 64 sheep (a generated formation, when the build has herd).
+gen "$SRC/scenarios/large_formation.yaml" "$WORK/large_formation.star.yaml" --discovery star
+check "$WORK/large_formation.star.yaml" 9 star "$SRC/scenarios/large_formation.yaml"
+if [ -x "$BUILD/bin/herd" ] && "$BUILD/bin/herd" generate --sheep 64 --out "$WORK/sheep64.yaml" >/dev/null; then
+  gen "$WORK/sheep64.yaml" "$WORK/sheep64.compose.yaml"
+  check "$WORK/sheep64.compose.yaml" 64 star "$WORK/sheep64.yaml"
+else
+  echo "not checked: auto at 64 sheep ($BUILD/bin/herd is not built)"
+fi
+"$GEN" "$SRC/scenarios/open_field.yaml" --discovery broadcast >/dev/null 2>"$WORK/bad.err"
+[ $? -eq 2 ] && grep -q -- "--discovery" "$WORK/bad.err" || fail "gen-compose.sh --discovery broadcast: not exit 2 naming --discovery"
 
 # The checked-in files: open_field, as gen-compose.sh makes them now.
 for variant in compose compose.discovery compose.secure; do

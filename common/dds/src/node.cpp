@@ -196,9 +196,18 @@ eprosima::fastrtps::rtps::Locator_t udp_locator(const std::string& address_port,
   const std::string port = colon == std::string::npos ? "" : address_port.substr(colon + 1);
   char* end = nullptr;
   const long p = port.empty() ? 0 : std::strtol(port.c_str(), &end, 10);
-  if (port.empty() || *end != '\0' || p < 1 || p > 65535 ||
-      !IPLocator::setIPv4(l, address_port.substr(0, colon)))
-    throw DdsError(what + ": '" + address_port + "' is not IPV4-ADDRESS:PORT (e.g. 127.0.0.1:7410)");
+  if (port.empty() || *end != '\0' || p < 1 || p > 65535 || colon == 0)
+    throw DdsError(what + ": '" + address_port + "' is not HOST:PORT (e.g. 127.0.0.1:7410 or world:7410)");
+  // A host name is resolved once, here, as Fast DDS does for an address in its XML profiles and
+  // in ROS_DISCOVERY_SERVER: a locator holds an address only (compose service, k8s Service).
+  std::string host = address_port.substr(0, colon);
+  if (!IPLocator::isIPv4(host)) {
+    const auto found = IPLocator::resolveNameDNS(host).first;
+    if (found.empty()) throw DdsError(what + ": '" + address_port + "': host '" + host + "' has no IPv4 address");
+    host = *found.begin();
+  }
+  if (!IPLocator::setIPv4(l, host))
+    throw DdsError(what + ": '" + address_port + "' is not HOST:PORT (e.g. 127.0.0.1:7410 or world:7410)");
   l.port = static_cast<std::uint32_t>(p);
   return l;
 }

@@ -45,9 +45,9 @@ void add_common_options(CLI::App& app, CommonOptions& options) {
   app.add_option("--static-endpoints", options.static_endpoints,
                  "the run's static endpoint file (herd-static-endpoints writes it; also: $HERD_STATIC_ENDPOINTS)");
   app.add_option("--hub", options.hub,
-                 "ADDRESS:PORT where the world's participant listens: participants are found as a unicast star "
-                 "around it, multicast off; the world listens there, every other process announces itself "
-                 "there only (herd run passes it from 64 sheep; also: $HERD_HUB)");
+                 "HOST:PORT where the world's participant listens (a name is resolved at start): participants are "
+                 "found as a unicast star around it, multicast off; the world listens there, every other "
+                 "process announces itself there only (herd run passes it from 64 sheep; also: $HERD_HUB)");
 }
 
 dds::NodeOptions resolve_node_options(const CommonOptions& options, const std::string& process,

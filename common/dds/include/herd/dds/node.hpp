@@ -165,7 +165,8 @@ struct NodeOptions {
   std::string discovery_server;
 };
 
-/// "127.0.0.1:7410" as a UDPv4 locator. Throws DdsError naming `what` for anything else.
+/// "127.0.0.1:7410" or "world:7410" (the name resolved now, to its first IPv4 address) as a UDPv4
+/// locator. Throws DdsError naming `what` for anything else or a name that does not resolve.
 eprosima::fastrtps::rtps::Locator_t udp_locator(const std::string& address_port, const std::string& what);
 
 /// A participant on one domain. Owns every writer and reader it makes; they live as long as it.
