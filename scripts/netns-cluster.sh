@@ -25,7 +25,8 @@
 #                     scenario and --qos; with --secure the endpoints are discovered instead).
 #                     With server and star, multicast UDP leaving the process namespaces is dropped
 #                     (and counted), so discovery can only go through the server or the hub.
-#   --qos NAME        QoS set of the per-tick topics (default: $HERD_QOS, else reliable).
+#   --qos NAME        QoS set of the per-tick topics (default: $HERD_QOS, else as herd run picks it:
+#                     reliable_large from 16 sheep, reliable below or from 16 sheep with --loss).
 #   --out DIR         run directory (default runs/netns-<scenario>-<stamp>); logs in DIR/logs/.
 #   --domain N        DDS domain (default: $HERD_DOMAIN, else 0).
 #   --build DIR       build tree holding bin/herd* (default: build).
@@ -52,7 +53,7 @@ die() { echo "netns-cluster: $*" >&2; exit 2; }
 skip() { echo "netns-cluster: SKIP: $*" >&2; exit "$SKIP"; }
 
 # --- arguments ----------------------------------------------------------------------------------
-SCENARIO="" LOSS="" DISCOVERY=auto QOS="${HERD_QOS:-reliable}" OUT="" DOMAIN="${HERD_DOMAIN:-0}"
+SCENARIO="" LOSS="" DISCOVERY=auto QOS="${HERD_QOS:-}" OUT="" DOMAIN="${HERD_DOMAIN:-0}"
 BUILD="$ROOT/build" STARTUP_TIMEOUT=60 LOG_LEVEL=info DEADLINE_MS="" SECURE=0 KEYS=""
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -114,6 +115,11 @@ if [ "$DISCOVERY" = auto ]; then
   elif [ ${#SHEEP[@]} -ge 64 ]; then DISCOVERY=star DISCOVERY_WHY="auto: ${#SHEEP[@]} >= 64 sheep"
   elif [ ${#SHEEP[@]} -ge 16 ]; then DISCOVERY=server DISCOVERY_WHY="auto: ${#SHEEP[@]} >= 16 sheep"
   else DISCOVERY=multicast DISCOVERY_WHY="auto: ${#SHEEP[@]} < 16 sheep"; fi
+fi
+# The QoS set by size, as herd run picks it (kLargeFormationSheep 16): reliable_large repairs a
+# lost sample only at its 100 ms heartbeat, so a lossy run keeps reliable.
+if [ -z "$QOS" ]; then
+  if [ ${#SHEEP[@]} -ge 16 ] && [ "$LOSS_PERMILLE" -eq 0 ]; then QOS=reliable_large; else QOS=reliable; fi
 fi
 NEED_NFT=0
 { [ "$LOSS_PERMILLE" -gt 0 ] || [ "$DISCOVERY" = server ] || [ "$DISCOVERY" = star ]; } && NEED_NFT=1

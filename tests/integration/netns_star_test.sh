@@ -5,8 +5,8 @@
 #      reaches the goal and not one multicast datagram was sent;
 #   2. open_field cut to 30 s simulated, star with --loss 0.2 --qos best_effort: a finished run
 #      whose measured command loss is within 0.05 of 0.2;
-#   3. 64 generated sheep, 5 s simulated, --discovery auto: the script picks the star by size
-#      (as herd run does) and every one of the 500 ticks is run.
+#   3. 64 generated sheep, 5 s simulated, no --discovery or --qos: the script picks the star and
+#      reliable_large by size (as herd run does) and every one of the 500 ticks is run.
 # Every run must leave no namespace behind. Exit 77 (skipped, never passed) when network
 # namespaces cannot be made here (not root, no `ip netns`, no bridge, no nftables).
 # Usage: netns_star_test.sh SOURCE_DIR BUILD_DIR
@@ -49,9 +49,10 @@ check_summary star-loss 'abs(get("links", "command", "loss_ratio") - 0.2) <= 0.0
 "$BUILD/bin/herd" generate --sheep 64 --out "$WORK/sheep64.yaml" >/dev/null ||
   { fail "herd generate --sheep 64 failed"; exit 1; }
 sed -i 's/^simulation:.*/simulation: {dt: 0.01, max_time: 5, mode: lockstep}/' "$WORK/sheep64.yaml"
-cluster auto64 240 "$WORK/sheep64.yaml" --qos reliable_large --domain 85
+cluster auto64 240 "$WORK/sheep64.yaml" --domain 85
 case "$RC" in 0|1) ;; *) fail "auto64: exit status $RC, expected 0 or 1 (a finished run)" ;; esac
 grep -q "(auto: 64 >= 64 sheep)" "$WORK/auto64.out" || fail "auto64: auto did not pick the star for 64 sheep"
+grep -q "qos reliable_large," "$WORK/auto64.out" || fail "auto64: the QoS set is not herd run's reliable_large"
 star_header auto64
 check_summary auto64 'get("ticks") == 500' "not every tick of the 5 s was run"
 grep -q "^agent " "$WORK/auto64.out" && fail "auto64: $(grep -m1 '^agent ' "$WORK/auto64.out")"
