@@ -38,7 +38,7 @@ RunEnvironment read_run_environment() {
 }
 
 Choice choose_transport(const std::string& requested, const std::string& env, int sheep, bool has_plan,
-                        bool external) {
+                        const std::string& needs_udp) {
   // --transport auto asks for the choice whatever $HERD_TRANSPORT says.
   const std::string asked = requested == "auto" ? "" : !requested.empty() ? requested : env;
   const std::string source = !requested.empty() ? "--transport " + requested : "HERD_TRANSPORT=" + env;
@@ -47,8 +47,15 @@ Choice choose_transport(const std::string& requested, const std::string& env, in
                                                 "a fault plan acts on UDP"};
   if (asked == dds::kTransportShm || asked == dds::kTransportUdp) return {asked, source};
   if (sheep >= kLargeFormationSheep) return {dds::kTransportUdp, size_reason(sheep)};
-  if (external) return {dds::kTransportUdp, "auto: an --external agent may run in another container or on another host"};
+  if (!needs_udp.empty()) return {dds::kTransportUdp, "auto: " + needs_udp};
   return {dds::kTransportShm, size_reason(sheep) + " on one host, no fault plan"};
+}
+
+std::string udp_needed_by(const RunOptions& o) {
+  if (!o.external.empty()) return "an --external agent may run in another container or on another host";
+  if (o.discovery == "star") return "--discovery star: the hub listens on UDP";
+  if (o.discovery == "server") return "--discovery server: the server listens on UDP";
+  return "";
 }
 
 /// --qos, else $HERD_QOS, else "reliable" under a plan that loses messages (reliable_large

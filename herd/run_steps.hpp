@@ -65,11 +65,14 @@ struct ValidRun {
 ValidRun validate(const RunOptions& options, const RunEnvironment& env);
 
 /// --transport, else $HERD_TRANSPORT, else auto: shared memory for a run on this one host below
-/// kLargeFormationSheep sheep, without a fault plan and without external agents, UDP otherwise (a
+/// kLargeFormationSheep sheep, without a fault plan and without a reason for UDP, UDP otherwise (a
 /// plan's fault transport sits on UDP, a large formation's shared-memory segments grow with every
-/// reader, and an agent the user starts may run in another container or on another host).
+/// reader). `needs_udp` is such a reason, or empty: an agent the user starts may run in another
+/// container or on another host; a discovery server or the star's hub listens on UDP.
 Choice choose_transport(const std::string& requested, const std::string& env, int sheep, bool has_plan,
-                        bool external = false);
+                        const std::string& needs_udp = "");
+/// Why the run's other flags need UDP (the needs_udp of choose_transport), or "".
+std::string udp_needed_by(const RunOptions& o);
 /// The QoS set of the per-tick topics, and why.
 Choice choose_qos(const std::string& requested, const std::string& env, int sheep, bool lossy);
 /// Whether a fault plan loses messages on some link.

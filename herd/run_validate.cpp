@@ -154,7 +154,7 @@ ValidRun validate(const RunOptions& options, const RunEnvironment& env) {
   v.secure = v.o.secure || !v.o.keys.empty();
   v.transport = v.o.in_process ? Choice{"none", "in-process"}
                                : choose_transport(v.o.transport, env.transport, v.sheep(), v.plan && has_wire_faults(*v.plan),
-                                                  !v.o.external.empty());
+                                                  udp_needed_by(v.o));
   check_combinations(v);
   check_external(v);
   v.dir = v.o.out_dir.empty() ? fs::path(default_out_dir(v.scenario.def.name)) : fs::path(v.o.out_dir);

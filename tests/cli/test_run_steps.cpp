@@ -105,10 +105,25 @@ TEST(BuildChildren, EveryChildGetsTheSharedFlagsItsOwnEnvironmentAndTheScenarioC
 }
 
 TEST(ChooseTransport, AutoTakesUdpWhenAnAgentIsExternalButAFlagStays) {
-  const Choice c = choose_transport("", "", 4, false, true);
+  RunOptions o;
+  o.external = {"sheep-4"};
+  const Choice c = choose_transport("", "", 4, false, udp_needed_by(o));
   EXPECT_EQ(c.value, "udp");
   EXPECT_NE(c.why.find("--external"), std::string::npos) << c.why;
-  EXPECT_EQ(choose_transport("shm", "", 4, false, true).value, "shm");
+  EXPECT_EQ(choose_transport("shm", "", 4, false, udp_needed_by(o)).value, "shm");
+}
+
+// The hub and the discovery server listen on UDP: asking for either must not meet shared memory.
+TEST(ChooseTransport, AutoTakesUdpWhenTheDiscoveryAskedForListensOnUdp) {
+  for (const char* mode : {"star", "server"}) {
+    RunOptions o;
+    o.discovery = mode;
+    const Choice c = choose_transport("", "", 4, false, udp_needed_by(o));
+    EXPECT_EQ(c.value, "udp") << mode;
+    EXPECT_NE(c.why.find(std::string("--discovery ") + mode), std::string::npos) << c.why;
+  }
+  RunOptions plain;
+  EXPECT_EQ(udp_needed_by(plain), "") << "auto discovery must leave shared memory to the size rule";
 }
 
 TEST(External, TheNamedAgentsAreLeftOutAndPrintedWithTheRunsFlags) {
