@@ -4,7 +4,7 @@ add_subdirectory(export)  # the MCAP writer (node, @mcap/core) and its node modu
 add_library(herd_cli STATIC supervisor.cpp commands.cpp run_validate.cpp run_choices.cpp run_acquire.cpp
                             run_children.cpp run_external.cpp run_monitor.cpp run_finish.cpp sweep.cpp sweep_spec.cpp
                             sweep_cells.cpp sweep_overrides.cpp generate.cpp
-                            fault_scheduler.cpp paths.cpp in_process.cpp domain_lock.cpp keys.cpp
+                            fault_scheduler.cpp run_participant.cpp paths.cpp in_process.cpp domain_lock.cpp keys.cpp
                             view/view_command.cpp export/export_command.cpp)
 target_include_directories(herd_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(herd_cli PUBLIC herd_dds herd_view)

@@ -5,6 +5,7 @@
 #include "fault_scheduler.hpp"
 #include "in_process.hpp"
 #include "paths.hpp"
+#include "run_participant.hpp"
 #include "run_steps.hpp"
 #include "supervisor.hpp"
 #include "view/view_command.hpp"
@@ -150,20 +151,37 @@ dds::NodeOptions own_options(const Discovery& d, dds::NodeOptions o) {
   return o;
 }
 
-/// The fault plan's crashes and partitions, acted on by the supervisor on the world's clock.
-std::unique_ptr<FaultScheduler> make_scheduler(const ValidRun& v, const Acquired& a, const Discovery& d,
-                                               const std::vector<Child>& children) {
-  if (!v.plan || (v.plan->crashes.empty() && v.plan->partitions.empty())) return nullptr;
+bool has_process_faults(const ValidRun& v) {
+  return v.plan && (!v.plan->crashes.empty() || !v.plan->partitions.empty());
+}
+
+/// herd run's participant, discovering like the children, with the identity `supervisor` when
+/// secure; it follows the world's clock only for a fault plan's crashes and partitions.
+std::unique_ptr<RunParticipant> make_participant(const ValidRun& v, const Acquired& a, const Discovery& d) {
   dds::NodeOptions supervisor;
   supervisor.process = "supervisor";
   supervisor.keys = a.keys;
+  supervisor.transport = v.transport.value;
+  try {
+    return std::make_unique<RunParticipant>(a.lease.domain(), own_options(d, supervisor), a.run_id,
+                                            has_process_faults(v));
+  } catch (const dds::DdsError& e) {
+    if (a.keys.empty()) throw;
+    throw dds::DdsError(std::string(e.what()) + " (the permissions in " + a.keys +
+                        "/supervisor/ must let it read herd/control and herd/clock: herd keys makes such keys)");
+  }
+}
+
+/// The fault plan's crashes and partitions, acted on by the supervisor on the world's clock.
+std::unique_ptr<FaultScheduler> make_scheduler(const ValidRun& v, const Acquired& a, RunParticipant& herd,
+                                               const std::vector<Child>& children) {
+  if (!has_process_faults(v)) return nullptr;
   std::map<std::string, Child> templates;
   for (const Child& c : children) templates[c.name] = c;
   // Without --resume in the world's template: the scheduler adds it when it restarts the world.
   auto& argv = templates.at("world").argv;
   argv.erase(std::remove(argv.begin(), argv.end(), std::string("--resume")), argv.end());
-  return std::make_unique<FaultScheduler>(*v.plan, a.lease.domain(), templates, own_options(d, supervisor), a.run_id,
-                                          v.resume ? v.resume->t : -1.0);
+  return std::make_unique<FaultScheduler>(*v.plan, herd, templates, a.run_id, v.resume ? v.resume->t : -1.0);
 }
 
 /// Stops what still runs, completes summary.json, draws and prints; returns the exit status.
@@ -188,15 +206,17 @@ Outcome start_and_monitor(const ValidRun& v, const Acquired& a, const Discovery&
   Outcome out;
   out.external = v.o.external;
   try {
+    // Before the children: its start costs no CPU that their discovery needs, and it is there for
+    // the world to find among the first.
+    const std::unique_ptr<RunParticipant> herd = make_participant(v, a, d);
     const std::vector<Child> children = build_children(v, a, setup);
     for (const Child& c : children) sup.start(c);
     spdlog::info("started the world, the sheepdog and {} sheep{} on domain {}{}, run {}{}; outputs in {}", v.sheep(),
                  v.o.external.empty() ? "" : " but the external " + join_names(v.o.external), a.lease.domain(), a.lease.chosen() ? " (free: no other herd run uses it)" : "", a.run_id,
                  a.keys.empty() ? "" : ", DDS Security with the keys in " + a.keys, v.dir.string());
     print_external(external_agents(v, a, setup), a.run_id);
-    const std::unique_ptr<FaultScheduler> faults = make_scheduler(v, a, d, children);
-    TickStartWatch tick_start(v.dir / "events.log", a.events_offset);
-    out = monitor(sup, faults.get(), tick_start);
+    const std::unique_ptr<FaultScheduler> faults = make_scheduler(v, a, *herd, children);
+    out = monitor(sup, faults.get(), herd->announced());
     out.external = v.o.external;
   } catch (const std::exception& e) {
     out.failure = std::string("herd run failed: ") + e.what();

@@ -21,9 +21,9 @@ constexpr auto kReviveGrace = std::chrono::seconds(10);
 constexpr const char* kWorld = "world";
 }  // namespace
 
-FaultScheduler::FaultScheduler(const FaultPlan& plan, int domain, std::map<std::string, Child> templates,
-                               const dds::NodeOptions& node, std::string run_id, double start_t)
-    : templates_(std::move(templates)), node_(domain, "herd-supervisor", node), run_id_(std::move(run_id)) {
+FaultScheduler::FaultScheduler(const FaultPlan& plan, RunParticipant& herd, std::map<std::string, Child> templates,
+                               std::string run_id, double start_t)
+    : templates_(std::move(templates)), herd_(herd), run_id_(std::move(run_id)) {
   for (const CrashFault& c : plan.crashes) {
     if (c.process == kWorld) {
       actions_.push_back({c.at, c.process, "crash", c.restart_after.value_or(1.0)});
@@ -39,10 +39,7 @@ FaultScheduler::FaultScheduler(const FaultPlan& plan, int domain, std::map<std::
     }
   std::stable_sort(actions_.begin(), actions_.end(), [](const Action& a, const Action& b) { return a.at < b.at; });
   while (next_ < actions_.size() && actions_[next_].at <= start_t) ++next_;
-  notices_ = &node_.writer<msg::FaultNoticePubSubType>(dds::kFaultNoticeTopic, dds::kNoticeWriter);
-  node_.reader<msg::ClockPubSubType>(dds::kClockTopic, dds::kClockReader, [this](msg::Clock& c, const dds::fdds::SampleInfo&) {
-    if (c.run_id() == run_id_) t_ = c.t();
-  });
+  notices_ = &herd_.node().writer<msg::FaultNoticePubSubType>(dds::kFaultNoticeTopic, dds::kNoticeWriter);
 }
 
 void FaultScheduler::notify(const Action& a) {
@@ -50,7 +47,7 @@ void FaultScheduler::notify(const Action& a) {
   n.run_id(run_id_);
   n.process(a.process);
   n.kind(dds::fault_kind(a.kind));
-  n.t(t_.load());
+  n.t(clock());
   if (!notices_->write(n)) spdlog::warn("DDS refused the fault notice for {} ({})", a.process, notices_->last_failure());
 }
 
@@ -76,7 +73,7 @@ void FaultScheduler::restart_world(Supervisor& sup) {
   world_restart_at_.reset();
   revive_until_ = WallClock::now() + kReviveGrace;
   spdlog::info("fault: restart world from its last checkpoint (herd-world --resume)");
-  notify({t_.load(), kWorld, "restart"});
+  notify({clock(), kWorld, "restart"});
 }
 
 void FaultScheduler::revive_agents(Supervisor& sup) {
@@ -94,7 +91,7 @@ bool FaultScheduler::poll(Supervisor& sup) {
   if (world_restart_at_ && WallClock::now() >= *world_restart_at_) restart_world(sup);
   // Agents started again only once the new world is there: before, they would wait for it too.
   if (!world_restart_at_) revive_agents(sup);
-  const double t = t_.load();
+  const double t = clock();
   while (next_ < actions_.size() && t >= actions_[next_].at) {
     const Action& a = actions_[next_++];
     const auto& children = sup.children();

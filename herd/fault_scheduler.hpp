@@ -2,6 +2,7 @@
 // processes and cuts them off (partitions), and tells the world what it did.
 #pragma once
 
+#include "run_participant.hpp"
 #include "supervisor.hpp"
 
 #include "herd/dds/node.hpp"
@@ -9,7 +10,6 @@
 
 #include "herdPubSubTypes.h"
 
-#include <atomic>
 #include <chrono>
 #include <optional>
 #include <map>
@@ -24,13 +24,12 @@ namespace herd::cli {
 class FaultScheduler {
  public:
   /// `templates` are the children as first started, by name, to start them again after a crash.
-  /// `node` is the supervisor's participant (its identity when secure); only clock samples of
-  /// `run_id` drive the schedule.
+  /// `herd` is herd run's participant, made with its clock followed: the schedule runs on that
+  /// clock, and the notices go out on it. It outlives the scheduler.
   /// Faults at or before `start_t` are taken as done: a run resumed from a checkpoint at
   /// start_t had them before it.
-  FaultScheduler(const FaultPlan& plan, int domain, std::map<std::string, Child> templates,
-                 const dds::NodeOptions& node, std::string run_id, double start_t = -1.0);
-  ~FaultScheduler() { node_.close(); }  // the clock callback reaches members declared after node_
+  FaultScheduler(const FaultPlan& plan, RunParticipant& herd, std::map<std::string, Child> templates,
+                 std::string run_id, double start_t = -1.0);
 
   /// Acts on every fault whose time has come; returns true while some fault is still ahead.
   bool poll(Supervisor& sup);
@@ -40,7 +39,7 @@ class FaultScheduler {
   /// up on it is no failure either: it is started again.
   bool planned_death(const std::string& name) const;
 
-  double clock() const { return t_.load(); }
+  double clock() const { return herd_.clock(); }
 
  private:
   struct Action {
@@ -63,9 +62,8 @@ class FaultScheduler {
   // The world's clock stops with the world, so its restart runs on the wall clock.
   std::optional<WallClock::time_point> world_restart_at_;
   WallClock::time_point revive_until_{};  // agents that give up on the world are started again
-  dds::Node node_;
+  RunParticipant& herd_;
   dds::Writer<msg::FaultNotice>* notices_ = nullptr;
-  std::atomic<double> t_{-1.0};
   const std::string run_id_;
 };
 

@@ -29,12 +29,6 @@ DomainLease lease(const ValidRun& v, const RunEnvironment& env) {
   }
 }
 
-std::uintmax_t size_or_zero(const fs::path& file) {
-  std::error_code ec;
-  const std::uintmax_t n = fs::file_size(file, ec);
-  return ec ? 0 : n;
-}
-
 }  // namespace
 
 Acquired acquire(const ValidRun& v, const RunEnvironment& env) {
@@ -59,7 +53,6 @@ Acquired acquire(const ValidRun& v, const RunEnvironment& env) {
     a.fault_file = (v.dir / "fault_plan.yaml").string();  // the plan in force; never the input file itself
     write_file_atomic(a.fault_file, to_yaml(*v.plan));
   }
-  a.events_offset = size_or_zero(v.dir / "events.log");
   return a;
 }
 

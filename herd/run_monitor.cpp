@@ -1,4 +1,5 @@
-// herd run, step 4: the watch loop over the run's processes, the fault plan and the tick start.
+// herd run, step 4: the watch loop over the run's processes, the fault plan and the world's
+// announcements.
 #include "run_steps.hpp"
 
 #include "fault_scheduler.hpp"
@@ -9,37 +10,11 @@
 
 #include <sys/wait.h>
 
-#include <fstream>
 #include <thread>
 
 namespace herd::cli {
 
-namespace {
-// The lines the world writes to events.log as it starts ticking, and as a resumed world goes on
-// (world/world_app.cpp).
-constexpr const char* kTickZeroEvent = "all agents present; tick 0";
-constexpr const char* kGoingOnEvent = "all agents present again; going on at tick ";
-}  // namespace
-
-bool TickStartWatch::is_tick_start(const std::string& line) {
-  return line.find(kTickZeroEvent) != std::string::npos || line.find(kGoingOnEvent) != std::string::npos;
-}
-
-bool TickStartWatch::seen() {
-  if (seen_) return true;
-  std::ifstream in(path_, std::ios::binary);
-  if (!in || !in.seekg(static_cast<std::streamoff>(offset_))) return false;
-  std::string chunk((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  offset_ += chunk.size();
-  partial_ += chunk;
-  std::size_t start = 0;
-  for (std::size_t end; (end = partial_.find('\n', start)) != std::string::npos; start = end + 1)
-    if (is_tick_start(partial_.substr(start, end - start))) seen_ = true;
-  partial_.erase(0, start);  // a line still being written waits for its end
-  return seen_;
-}
-
-Verdict judge_exit(const Child& c, bool planned, bool world_restarts) {
+Verdict judge_exit(const Child& c, bool planned, bool world_restarts, const std::optional<AnnouncedEnd>& announced) {
   Verdict v;
   if (c.name == "world" && planned && world_restarts) {
     v.note = "the world ended as the fault plan says (" + describe_status(c.status) +
@@ -47,7 +22,11 @@ Verdict judge_exit(const Child& c, bool planned, bool world_restarts) {
   } else if (c.name == "world") {
     v.world_done = true;
     v.code = WIFEXITED(c.status) ? WEXITSTATUS(c.status) : kExitRuntime;
-    if (!WIFEXITED(c.status)) v.failure = "the world died: " + describe_status(c.status);
+    if (!WIFEXITED(c.status) && announced)
+      v.failure = "the world died after it announced its end (" + announced->reason + ", exit status " +
+                  std::to_string(announced->exit_code) + "): " + describe_status(c.status);
+    else if (!WIFEXITED(c.status))
+      v.failure = "the world died: " + describe_status(c.status);
   } else if (planned && !exited_cleanly(c.status)) {
     v.note = c.name + " ended as the fault plan says: " + describe_status(c.status);
   } else if (!exited_cleanly(c.status)) {
@@ -60,10 +39,10 @@ Verdict judge_exit(const Child& c, bool planned, bool world_restarts) {
 namespace {
 
 /// One pass over the children that ended; true when the loop is over.
-bool judge_ended(Supervisor& sup, FaultScheduler* faults, Outcome& out) {
+bool judge_ended(Supervisor& sup, FaultScheduler* faults, const RunAnnouncements& world, Outcome& out) {
   for (const Child& c : sup.reap()) {
     const bool planned = faults && faults->planned_death(c.name);
-    const Verdict v = judge_exit(c, planned, faults != nullptr);
+    const Verdict v = judge_exit(c, planned, faults != nullptr, world.ended());
     if (!v.note.empty()) spdlog::info("{}", v.note);
     if (v.world_done) {
       out.code = v.code;
@@ -80,18 +59,17 @@ bool judge_ended(Supervisor& sup, FaultScheduler* faults, Outcome& out) {
 
 }  // namespace
 
-/// Watches until the world ends, a process dies unplanned, or a signal stops the run.
-Outcome monitor(Supervisor& sup, FaultScheduler* faults, TickStartWatch& tick_start) {
+Outcome monitor(Supervisor& sup, FaultScheduler* faults, const RunAnnouncements& world) {
   Outcome out;
   while (true) {
     const bool faults_ahead = faults && faults->poll(sup);
-    if (!out.at_tick_start && tick_start.seen()) out.at_tick_start = sup.usage_now();
+    if (!out.at_tick_start && world.ticking()) out.at_tick_start = sup.usage_now();
     if (stop_requested()) {
       out.failure = "stopped by a signal";
       spdlog::warn("stopping every process");
       break;
     }
-    if (judge_ended(sup, faults, out)) break;
+    if (judge_ended(sup, faults, world, out)) break;
     // Faults act on the simulated clock, which runs fast in lockstep: look often while any is ahead.
     std::this_thread::sleep_for(std::chrono::milliseconds(faults_ahead ? 1 : 20));
   }

@@ -3,6 +3,7 @@
 
 #include "commands.hpp"
 #include "domain_lock.hpp"
+#include "run_participant.hpp"
 #include "supervisor.hpp"
 
 #include "herd/checkpoint.hpp"
@@ -84,7 +85,6 @@ struct Acquired {
   std::string keys;           ///< keystore directory; empty without DDS Security
   std::string scenario_file;  ///< RUN_DIR/scenario.yaml: what every world reads, restarts too
   std::string fault_file;     ///< RUN_DIR/fault_plan.yaml, the plan in force; empty without one
-  std::uintmax_t events_offset = 0;  ///< events.log's size before this run's world starts
 };
 /// Throws RunError, WriteError.
 Acquired acquire(const ValidRun& run, const RunEnvironment& env);
@@ -118,33 +118,20 @@ struct Outcome {
   std::vector<std::string> external;  ///< agents the user started (--external): no usage known
 };
 
-/// Finds the world's line that it starts (or, resumed, goes on) ticking in events.log, reading
-/// only what was written after `offset`.
-class TickStartWatch {
- public:
-  TickStartWatch(std::filesystem::path events, std::uintmax_t offset) : path_(std::move(events)), offset_(offset) {}
-  /// True once the line has appeared.
-  bool seen();
-  static bool is_tick_start(const std::string& line);
-
- private:
-  std::filesystem::path path_;
-  std::uintmax_t offset_;
-  std::string partial_;
-  bool seen_ = false;
-};
-
-/// What one ended child means for the run. `planned`: the fault plan ended it.
+/// What one ended child means for the run. `planned`: the fault plan ended it. `announced`: the
+/// world's end as it announced it on herd/control, if it did.
 struct Verdict {
   bool world_done = false;
   int code = kExitRuntime;
   std::string failure;  ///< empty: no failure
   std::string note;     ///< a planned end, for the log
 };
-Verdict judge_exit(const Child& child, bool planned, bool world_restarts);
+Verdict judge_exit(const Child& child, bool planned, bool world_restarts,
+                   const std::optional<AnnouncedEnd>& announced = std::nullopt);
 class FaultScheduler;
-/// Watches until the world ends, a process dies unplanned, or a signal stops the run.
-Outcome monitor(Supervisor& sup, FaultScheduler* faults, TickStartWatch& tick_start);
+/// Watches until the world ends, a process dies unplanned, or a signal stops the run. `world`:
+/// what the world announces (the usage at its RUN_TICKING is the base of the cost per tick).
+Outcome monitor(Supervisor& sup, FaultScheduler* faults, const RunAnnouncements& world);
 
 /// Step 5, finish: summary.json completed with what only the supervisor knows (peak RSS, CPU of
 /// every incarnation, a dead child, why the run failed), written atomically. Throws WriteError.

@@ -1,5 +1,5 @@
-// herd run's steps without DDS traffic: its choices, the children's argv and environment, the
-// tick-start watch on events.log, what an ended child means, and validation's refusals.
+// herd run's steps without DDS traffic: its choices, the children's argv and environment, what it
+// takes from the world's announcements, what an ended child means, and validation's refusals.
 #include "run_steps.hpp"
 
 #include "herd/dds/process.hpp"
@@ -163,15 +163,31 @@ TEST(External, UnknownRepeatedOrFaultedNamesAreRefusedNamingTheFlag) {
   }
 }
 
-TEST(TickStartWatch, SeesOnlyLinesWrittenAfterItsOffsetAndWholeOnes) {
-  const fs::path events = scratch("watch") / "events.log";
-  std::ofstream(events) << "t=0.000 all agents present; tick 0\nt=3.000 end: stopped\n";
-  TickStartWatch watch(events, fs::file_size(events));
-  EXPECT_FALSE(watch.seen());  // the earlier world's line
-  std::ofstream(events, std::ios::app) << "t=3.000 all agents present again; going on";
-  EXPECT_FALSE(watch.seen());  // not yet a whole line
-  std::ofstream(events, std::ios::app) << " at tick 60\n";
-  EXPECT_TRUE(watch.seen());
+msg::RunControl control(const std::string& run_id, msg::RunState state, const std::string& reason = "",
+                        int exit_code = 0) {
+  msg::RunControl c;
+  c.run_id(run_id);
+  c.state(state);
+  c.reason(reason);
+  c.exit_code(exit_code);
+  return c;
+}
+
+TEST(RunAnnouncements, TicksFromRunTickingOnAndEndsAtRunEndedOfItsOwnRunOnly) {
+  RunAnnouncements world("run-a");
+  world.heard(control("run-a", msg::RUN_WAITING));
+  EXPECT_FALSE(world.ticking());
+  world.heard(control("run-b", msg::RUN_TICKING));  // another run's durable sample
+  world.heard(control("run-b", msg::RUN_ENDED, "goal reached", 0));
+  EXPECT_FALSE(world.ticking());
+  EXPECT_FALSE(world.ended());
+  world.heard(control("run-a", msg::RUN_TICKING));
+  EXPECT_TRUE(world.ticking());
+  world.heard(control("run-a", msg::RUN_ENDED, "max_time reached", 1));
+  EXPECT_TRUE(world.ticking());  // the base of the cost per tick stays
+  ASSERT_TRUE(world.ended());
+  EXPECT_EQ(world.ended()->reason, "max_time reached");
+  EXPECT_EQ(world.ended()->exit_code, 1);
 }
 
 Child ended(const std::string& name, int status) {
@@ -193,6 +209,16 @@ TEST(JudgeExit, TheWorldEndsTheRunAnAgentFailsItUnlessPlannedOrClean) {
   EXPECT_NE(judge_exit(ended("sheep-2", SIGKILL), false, false).failure.find("sheep-2 died"), std::string::npos);
   EXPECT_TRUE(judge_exit(ended("sheep-2", SIGKILL), true, true).failure.empty());
   EXPECT_TRUE(judge_exit(ended("sheep-2", 0), false, false).failure.empty());
+}
+
+TEST(JudgeExit, AWorldThatDiesAfterAnnouncingItsEndSaysWhatItAnnounced) {
+  const Verdict v = judge_exit(ended("world", SIGABRT), false, false, AnnouncedEnd{"goal reached", 0});
+  EXPECT_TRUE(v.world_done);
+  EXPECT_EQ(v.code, kExitRuntime);
+  EXPECT_NE(v.failure.find("the world died after it announced its end (goal reached, exit status 0)"),
+            std::string::npos)
+      << v.failure;
+  EXPECT_EQ(judge_exit(ended("world", 1 << 8), false, false, AnnouncedEnd{"max_time reached", 1}).code, 1);
 }
 
 TEST(Validate, RefusesContradictoryFlagsWithExitTwo) {

@@ -70,6 +70,8 @@ TEST(Scale, AHundredSheepStartAndRunFiveSecondsWithNothingLost) {
   EXPECT_EQ(r.exit_code, 1) << r.output;  // max_time reached
   const auto s = read_json(dir + "/run/summary.json");
   EXPECT_EQ(s["discovery"].get<std::string>().rfind("star", 0), 0u) << "100 sheep should discover as a star";
+  // herd run's reader of herd/control is in the static endpoint file: it heard RUN_TICKING.
+  EXPECT_GT(s.value("cpu_per_tick_ms", 0.0), 0.0) << "no cost per tick: herd run missed RUN_TICKING";
   EXPECT_GE(s["sim_time_s"].get<double>(), 5.0 - 1e-6) << s.dump();
   EXPECT_EQ(s["commands_missed"].get<int>(), 0);
   EXPECT_EQ(s["processes"].size(), 103u);  // 100 sheep, the sheepdog, the world and herd itself

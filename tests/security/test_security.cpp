@@ -31,7 +31,10 @@ TEST(Security, SecureLockstepRunWritesThePlainTrajectory) {
   ASSERT_EQ(a.exit_code, 0) << a.output;
   const Result b = herd_run(kOpenField, 131, secure, {"--secure", "--startup-timeout", "90"});
   ASSERT_EQ(b.exit_code, 0) << b.output;
-  EXPECT_TRUE(read_json(secure + "/summary.json")["secure"].get<bool>());
+  const nlohmann::json s = read_json(secure + "/summary.json");
+  EXPECT_TRUE(s["secure"].get<bool>());
+  // herd run's own participant, with its supervisor identity, heard the world start ticking.
+  EXPECT_TRUE(s.contains("cpu_per_tick_ms")) << s.dump(2);
   EXPECT_TRUE(fs::exists(secure + "/keys/sheep-4/permissions.p7s"));  // made into the run directory
   const std::string t = read_file(plain + "/trajectory.csv");
   ASSERT_GT(t.size(), 1000u);

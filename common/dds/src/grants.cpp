@@ -71,7 +71,7 @@ std::vector<Grant> run_grants(const std::vector<int>& sheep_ids) {
     if (id == 0) agent.publish.push_back(kSheepdogStatusTopic);
     grants.push_back(agent);
   }
-  grants.push_back({"supervisor", {kFaultNoticeTopic}, {kClockTopic}});
+  grants.push_back({"supervisor", {kFaultNoticeTopic}, {kClockTopic, kControlTopic}});
   grants.push_back({"monitor", {}, all_topics(static_cast<int>(sheep_ids.size()))});
   return grants;
 }
