@@ -14,54 +14,55 @@ class Notices {
     int agent;
     bool alive;
   };
-
-  void liveliness(int agent, bool alive) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    liveliness_.push_back({agent, alive});
-  }
-  /// A hello of another protocol version (DDS thread).
-  void refused(int agent, unsigned version) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    refused_.push_back({agent, version});
-  }
   struct Refused {
     int agent;
     unsigned version;
   };
-  std::deque<Refused> take_refused() {
+  /// Everything told since the last take, each kind in arrival order.
+  struct Batch {
+    std::deque<Liveliness> liveliness;
+    std::deque<msg::FaultNotice> faults;
+    std::deque<Refused> refused;  ///< hellos of another protocol version
+    std::deque<int> unknown;      ///< hellos for agent ids the scenario does not have
+  };
+
+  void liveliness(int agent, bool alive) {
     std::lock_guard<std::mutex> lock(mutex_);
-    std::deque<Refused> out;
-    out.swap(refused_);
-    return out;
+    queued_.liveliness.push_back({agent, alive});
+  }
+  /// A hello of another protocol version (DDS thread).
+  void refused(int agent, unsigned version) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    queued_.refused.push_back({agent, version});
   }
   /// A hello for an agent id the scenario does not have (DDS thread).
   void unknown(int agent) {
     std::lock_guard<std::mutex> lock(mutex_);
-    unknown_.push_back(agent);
-  }
-  std::deque<int> take_unknown() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    std::deque<int> out;
-    out.swap(unknown_);
-    return out;
+    queued_.unknown.push_back(agent);
   }
   void fault(const msg::FaultNotice& notice) {
     std::lock_guard<std::mutex> lock(mutex_);
-    faults_.push_back(notice);
+    queued_.faults.push_back(notice);
   }
-  /// Everything since the last call, in arrival order.
-  void take(std::deque<Liveliness>& liveliness, std::deque<msg::FaultNotice>& faults) {
+  /// Moves everything told since the last call to the end of `into`'s queues, which the tick
+  /// loop empties as it handles each kind (startup handles the hellos only, the rest waits).
+  void take(Batch& into) {
     std::lock_guard<std::mutex> lock(mutex_);
-    liveliness.swap(liveliness_);
-    faults.swap(faults_);
+    append(into.liveliness, queued_.liveliness);
+    append(into.faults, queued_.faults);
+    append(into.refused, queued_.refused);
+    append(into.unknown, queued_.unknown);
   }
 
  private:
+  template <class T>
+  static void append(std::deque<T>& to, std::deque<T>& from) {
+    to.insert(to.end(), from.begin(), from.end());
+    from.clear();
+  }
+
   std::mutex mutex_;
-  std::deque<Liveliness> liveliness_;
-  std::deque<msg::FaultNotice> faults_;
-  std::deque<Refused> refused_;
-  std::deque<int> unknown_;
+  Batch queued_;
 };
 
 }  // namespace herd::world

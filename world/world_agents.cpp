@@ -36,15 +36,15 @@ void WorldApp::note_fault(const msg::FaultNotice& f) {
 }
 
 void WorldApp::handle_notices() {
-  std::deque<Notices::Liveliness> liveliness;
-  std::deque<msg::FaultNotice> faults;
-  notices_.take(liveliness, faults);
-  for (const Notices::Liveliness& n : liveliness) {
+  notices_.take(told_);
+  for (const Notices::Liveliness& n : told_.liveliness) {
     recorder_.event(t(), "liveliness: " + agent_name(n.agent) + (n.alive ? " is alive" : " lost"));
     // A planned crash is no news; a restarted agent's old participant may leave after it is back.
     if (!n.alive && !(schedule_ && schedule_->involves(n.agent))) mark_down(n.agent, "its DDS participant left");
   }
-  for (const msg::FaultNotice& f : faults) note_fault(f);
+  told_.liveliness.clear();
+  for (const msg::FaultNotice& f : told_.faults) note_fault(f);
+  told_.faults.clear();
   report_hellos();
   report_wrong_ticks();
   // A restarted agent says hello again once it has the scenario and its endpoints.
@@ -60,14 +60,16 @@ void WorldApp::handle_notices() {
 }
 
 void WorldApp::report_hellos() {
-  for (const Notices::Refused& r : notices_.take_refused()) {
+  notices_.take(told_);
+  for (const Notices::Refused& r : told_.refused) {
     if (!refused_hellos_.insert({r.agent, r.version}).second) continue;  // an agent repeats its hello
     const std::string line = "refused a hello from " + agent_name(r.agent) + ": it speaks protocol version " +
                              std::to_string(r.version) + ", this world " + std::to_string(msg::HERD_PROTOCOL_VERSION);
     recorder_.event(t(), line);
     spdlog::error("{}", line);
   }
-  for (int id : notices_.take_unknown()) {
+  told_.refused.clear();
+  for (int id : told_.unknown) {
     if (!unknown_hellos_.insert(id).second) continue;
     const std::string line = "ignored a hello for " + (id >= 0 ? agent_name(id) : "agent " + std::to_string(id)) +
                              ": scenario '" + scenario_.def.name + "' has no such agent (sheepdog, sheep-1 .. sheep-" +
@@ -75,6 +77,7 @@ void WorldApp::report_hellos() {
     recorder_.event(t(), line);
     spdlog::warn("{}", line);
   }
+  told_.unknown.clear();
 }
 
 void WorldApp::report_wrong_ticks() {

@@ -67,6 +67,9 @@ class WorldApp {
   std::vector<bool> show_simulated();  // the newest arrived observations out; whom they went to
   void publish_clock();
   void collect_lockstep();
+  // Waits up to the deadline for the answers to this tick's observations (`waiting`, by agent
+  // id), takes them, counts the misses, the late answers and the commands given up on.
+  void settle_arrivals(const std::vector<bool>& waiting);
   void record_miss(int id);
   void collect_realtime();
   void take(int id, const Inbox::Arrival& arrival, const char* status);
@@ -130,6 +133,7 @@ class WorldApp {
   CommandGate gate_;
   RunGuard guard_;
   Notices notices_;
+  Notices::Batch told_;  // taken from notices_, not yet handled
   struct Writers {
     dds::Writer<msg::ScenarioAnnouncement>* scenario = nullptr;
     dds::Writer<msg::RunControl>* control = nullptr;

@@ -1,8 +1,9 @@
 // Unit tests of the world process's parts that need no DDS traffic: the inbox of commands, the
-// command gate, and the latency book.
+// command gate, the latency book, and the notices from DDS threads.
 #include "command_gate.hpp"
 #include "inbox.hpp"
 #include "latency_book.hpp"
+#include "notices.hpp"
 
 #include "herd/dds/topics.hpp"
 
@@ -113,6 +114,31 @@ TEST(LatencyBook, LeavesTheWarmUpOutAndCountsOverruns) {
   EXPECT_EQ(book.ticks_overrun(), 1u);
   EXPECT_DOUBLE_EQ(book.summary()["rtt_us"]["p50"].get<double>(), 200.0);
   EXPECT_DOUBLE_EQ(book.realtime_summary(0.01)["overrun_ratio"].get<double>(), 0.5);
+}
+
+TEST(Notices, OneTakeMovesEveryKindBehindWhatWasTakenBefore) {
+  Notices notices;
+  notices.liveliness(2, false);
+  notices.refused(3, 1);
+  Notices::Batch told;
+  notices.take(told);
+  told.refused.clear();  // the startup handles the hellos only; the liveliness waits
+  msg::FaultNotice f;
+  f.process("sheep-1");
+  notices.fault(f);
+  notices.unknown(9);
+  notices.liveliness(2, true);
+  notices.take(told);
+  ASSERT_EQ(told.liveliness.size(), 2u);
+  EXPECT_FALSE(told.liveliness[0].alive);
+  EXPECT_TRUE(told.liveliness[1].alive);
+  ASSERT_EQ(told.faults.size(), 1u);
+  EXPECT_EQ(told.faults[0].process(), "sheep-1");
+  EXPECT_TRUE(told.refused.empty());
+  EXPECT_EQ(told.unknown, std::deque<int>{9});
+  Notices::Batch again;
+  notices.take(again);  // nothing is told twice
+  EXPECT_TRUE(again.liveliness.empty() && again.faults.empty() && again.refused.empty() && again.unknown.empty());
 }
 
 }  // namespace
