@@ -6,12 +6,7 @@
 
 #include "herd/dds/process.hpp"
 
-#include <algorithm>
-#include <chrono>
-
 namespace herd::world {
-
-using Clock = std::chrono::steady_clock;
 
 std::vector<bool> WorldApp::show_simulated() {
   std::vector<std::optional<DelayLine<msg::Observation>::Taken>> due(agents_);
@@ -39,23 +34,7 @@ std::vector<bool> WorldApp::show_simulated() {
 }
 
 void WorldApp::collect_simulated() {
-  const std::vector<bool> waiting = show_simulated();
-  inbox_.wait_all(Clock::now() + std::chrono::microseconds(long(deadline_.deadline_ms() * 1000)));
-  const auto arrivals = inbox_.take_expected();
-  std::int64_t last = 0;
-  bool all = true;
-  for (int id = 0; id < agents_; ++id) {
-    if (arrivals[id]) {
-      take(id, *arrivals[id], "ok");
-      last = std::max(last, arrivals[id]->arrived_ns);
-    } else if (waiting[id] && ledger_.agent(id).up) {
-      all = false;
-      record_miss(id);
-    }
-  }
-  if (all && last > 0) latency_.tick_answered(tick(), (last - wall_.tick_sent_ns) / 1e3);
-  take_late();
-  settle_pending(false);
+  settle_arrivals(show_simulated());
   for (int id : engine_.apply_arrived(ledger_.up())) {
     ledger_.rejected(id);
     recorder_.event(t(), "rejected a command that is not finite from " + agent_name(id));

@@ -69,8 +69,13 @@ void WorldApp::take(int id, const Inbox::Arrival& arrival, const char* status) {
 }
 
 void WorldApp::collect_lockstep() {
-  inbox_.expect(tick(), ledger_.up());
+  const std::vector<bool> waiting = ledger_.up();
+  inbox_.expect(tick(), waiting);
   publish_observations();
+  settle_arrivals(waiting);
+}
+
+void WorldApp::settle_arrivals(const std::vector<bool>& waiting) {
   inbox_.wait_all(Clock::now() + std::chrono::microseconds(long(deadline_.deadline_ms() * 1000)));
   const auto arrivals = inbox_.take_expected();
   std::int64_t last = 0;
@@ -79,7 +84,7 @@ void WorldApp::collect_lockstep() {
     if (arrivals[id]) {
       take(id, *arrivals[id], "ok");
       last = std::max(last, arrivals[id]->arrived_ns);
-    } else if (ledger_.agent(id).up) {
+    } else if (waiting[id] && ledger_.agent(id).up) {
       all = false;
       record_miss(id);
     }
