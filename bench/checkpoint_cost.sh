@@ -12,7 +12,7 @@
 # Exit status: 0 target met, 1 missed, 2 bad arguments, 3 a run did not reach its goal.
 set -euo pipefail
 
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+. "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 BUILD="$ROOT/build" DOMAIN="" SCENARIO="$ROOT/scenarios/open_field.yaml" RUNS=3 COMPARE=0
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -26,13 +26,9 @@ while [ $# -gt 0 ]; do
   esac
 done
 [[ "$RUNS" =~ ^[1-9][0-9]*$ ]] || { echo "checkpoint_cost: --runs: must be a whole number >= 1, got '$RUNS'" >&2; exit 2; }
-HERD="$BUILD/bin/herd"
-[ -x "$HERD" ] || { echo "checkpoint_cost: $HERD is not built (scripts/build.sh)" >&2; exit 2; }
+need_herd checkpoint_cost "$BUILD"
 [ -f "$SCENARIO" ] || { echo "checkpoint_cost: --scenario: no file $SCENARIO" >&2; exit 2; }
-PYTHON=/usr/bin/python3
-[ -x "$PYTHON" ] || PYTHON="$(command -v python3)"
-OUT="$(mktemp -d "${TMPDIR:-/tmp}/herd-checkpoint-cost.XXXXXX")"
-trap 'rm -rf "$OUT"' EXIT
+scratch_out checkpoint-cost
 
 # run NAME SCENARIO
 run() {

@@ -12,10 +12,9 @@
 # SCALE_DOMAIN (160), SCALE_OUT (BUILD_DIR/bench-runs/scale-<stamp>).
 set -euo pipefail
 
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+. "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 cd "$ROOT"
-BUILD_DIR="${BUILD_DIR:-build}"
-case "$BUILD_DIR" in /*) ;; *) BUILD_DIR="$ROOT/$BUILD_DIR" ;; esac
+BUILD_DIR="$(absolute_dir "${BUILD_DIR:-build}")"
 SIZES="${SCALE_SIZES:-4 16 36 64 100 200}"
 STARTS="${SCALE_STARTS:-64:10 100:10}"
 DISCOVERY="${SCALE_DISCOVERY:-auto}"
@@ -25,11 +24,8 @@ QOS_ARGS=()
 [ -n "$QOS" ] && QOS_ARGS=(--qos "$QOS")
 DOMAIN="${SCALE_DOMAIN:-160}"
 OUT="${SCALE_OUT:-$BUILD_DIR/bench-runs/scale-$(date +%Y%m%d-%H%M%S)}"
-PYTHON=/usr/bin/python3
-[ -x "$PYTHON" ] || PYTHON="$(command -v python3)"
 BIN="$BUILD_DIR/bin"
 
-shm_clean() { if command -v fastdds >/dev/null 2>&1; then fastdds shm clean >/dev/null 2>&1 || true; fi; }
 trap shm_clean EXIT
 
 echo "== herd scale benchmark =="

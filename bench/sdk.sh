@@ -12,7 +12,7 @@
 # Exit status: 0 measured, 3 a run failed or did not reach its goal.
 set -euo pipefail
 
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+. "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 BUILD="$ROOT/build" DOMAIN="" REPEAT=3 SCENARIO="$ROOT/scenarios/open_field.yaml"
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -23,13 +23,9 @@ while [ $# -gt 0 ]; do
     *) echo "sdk: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
-case "$BUILD" in /*) ;; *) BUILD="$ROOT/$BUILD" ;; esac
-HERD="$BUILD/bin/herd"
-[ -x "$HERD" ] || { echo "sdk: $HERD is not built (scripts/build.sh)" >&2; exit 2; }
-PYTHON=/usr/bin/python3
-[ -x "$PYTHON" ] || PYTHON="$(command -v python3)"
-OUT="$(mktemp -d "${TMPDIR:-/tmp}/herd-sdk-bench.XXXXXX")"
-trap 'rm -rf "$OUT"' EXIT
+BUILD="$(absolute_dir "$BUILD")"
+need_herd sdk "$BUILD"
+scratch_out sdk-bench
 
 # The SDK as a user has it: installed, and the example built against the prefix.
 cmake --install "$BUILD" --prefix "$OUT/prefix" >"$OUT/install.log" 2>&1 ||

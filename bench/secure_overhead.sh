@@ -10,7 +10,7 @@
 # Exit status: 0 target met, 1 missed, 3 a run did not reach its goal.
 set -euo pipefail
 
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+. "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 BUILD="$ROOT/build" DOMAIN="" SCENARIO="$ROOT/scenarios/open_field.yaml"
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -21,12 +21,8 @@ while [ $# -gt 0 ]; do
     *) echo "secure_overhead: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
-HERD="$BUILD/bin/herd"
-[ -x "$HERD" ] || { echo "secure_overhead: $HERD is not built (scripts/build.sh)" >&2; exit 2; }
-PYTHON=/usr/bin/python3
-[ -x "$PYTHON" ] || PYTHON="$(command -v python3)"
-OUT="$(mktemp -d "${TMPDIR:-/tmp}/herd-secure-overhead.XXXXXX")"
-trap 'rm -rf "$OUT"' EXIT
+need_herd secure_overhead "$BUILD"
+scratch_out secure-overhead
 
 # run NAME [herd run flags...]
 run() {

@@ -10,7 +10,7 @@
 # Exit status: 0 target met, 1 missed, 2 bad arguments, 3 a run failed.
 set -euo pipefail
 
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+. "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 BUILD="$ROOT/build" DOMAIN="" SCENARIO="$ROOT/scenarios/open_field.yaml" RUNS=3
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -23,13 +23,9 @@ while [ $# -gt 0 ]; do
   esac
 done
 [[ "$RUNS" =~ ^[1-9][0-9]*$ ]] || { echo "simtime_overhead: --runs: must be a whole number >= 1, got '$RUNS'" >&2; exit 2; }
-HERD="$BUILD/bin/herd"
-[ -x "$HERD" ] || { echo "simtime_overhead: $HERD is not built (scripts/build.sh)" >&2; exit 2; }
+need_herd simtime_overhead "$BUILD"
 [ -f "$SCENARIO" ] || { echo "simtime_overhead: --scenario: no file $SCENARIO" >&2; exit 2; }
-PYTHON=/usr/bin/python3
-[ -x "$PYTHON" ] || PYTHON="$(command -v python3)"
-OUT="$(mktemp -d "${TMPDIR:-/tmp}/herd-simtime-overhead.XXXXXX")"
-trap 'rm -rf "$OUT"' EXIT
+scratch_out simtime-overhead
 cat >"$OUT/plan.yaml" <<'YAML'
 faults:
   seed: 3

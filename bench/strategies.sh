@@ -9,17 +9,14 @@
 # Environment: BUILD_DIR (default build), HARD_MAPS (60), OUT (BUILD_DIR/bench-strategies),
 # STRATEGIES (default: every registered one, from `herd check`).
 set -euo pipefail
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+. "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 cd "$ROOT"
-BUILD_DIR="${BUILD_DIR:-build}"
-case "$BUILD_DIR" in /*) ;; *) BUILD_DIR="$ROOT/$BUILD_DIR" ;; esac
+BUILD_DIR="$(absolute_dir "${BUILD_DIR:-build}")"
 HERD="$BUILD_DIR/bin/herd"
 [ -x "$HERD" ] || HERD="$BUILD_DIR/herd/herd"
 [ -x "$HERD" ] || { echo "error: no herd binary under $BUILD_DIR (build the target herd)" >&2; exit 3; }
 HARD_MAPS="${HARD_MAPS:-60}"
 OUT="${OUT:-$BUILD_DIR/bench-strategies}"
-PYTHON=/usr/bin/python3
-[ -x "$PYTHON" ] || PYTHON="$(command -v python3)"
 rm -rf "$OUT"
 mkdir -p "$OUT/maps" "$OUT/runs"
 
