@@ -31,17 +31,6 @@ std::vector<Vec2> sheep_positions(const WorldModel& world) {
   return out;
 }
 
-LocalRunResult run_local(const Scenario& scenario, RunMetrics* metrics, const TickObserver& observer,
-                         const TickStart& on_tick_start) {
-  LocalRunHooks hooks;
-  hooks.observer = observer;
-  hooks.on_tick_start = on_tick_start;
-  hooks.at_end = [metrics](const TickEngine& engine, RunEnd) {
-    if (metrics) *metrics = engine.metrics();
-  };
-  return run_local(scenario, hooks);
-}
-
 namespace {
 
 // What an agent is shown, as the world would put it in an observation of this tick's state.
@@ -108,6 +97,23 @@ void direct_tick(TickEngine& engine, Agents& agents) {
   engine.guidance(agents.last.phase, agents.last.waypoint);
 }
 
+// Ticks until the engine says the run is over, and why.
+RunEnd tick_to_the_end(TickEngine& engine, Agents& agents, std::vector<DelayLine<Shown>>& lines,
+                       const LocalRunHooks& hooks) {
+  const WorldModel& world = engine.world();
+  while (true) {
+    if (const std::optional<RunEnd> end = engine.begin_tick()) return *end;
+    if (engine.simulated())
+      simulated_tick(engine, agents, lines);
+    else
+      direct_tick(engine, agents);
+    if (hooks.on_tick_start) hooks.on_tick_start(world, agents.last);
+    if (const std::optional<RunEnd> end = engine.close_tick()) return *end;
+    engine.advance();
+    if (hooks.observer) hooks.observer(world, agents.last, engine.metrics());
+  }
+}
+
 }  // namespace
 
 LocalRunResult run_local(const Scenario& scenario, const LocalRunHooks& hooks) {
@@ -121,23 +127,24 @@ LocalRunResult run_local(const Scenario& scenario, const LocalRunHooks& hooks) {
   std::vector<DelayLine<Shown>> lines(scenario.formation.ids.size() + 1);
 
   LocalRunResult result;
-  std::optional<RunEnd> end;
-  while (!(end = engine.begin_tick())) {
-    if (engine.simulated())
-      simulated_tick(engine, agents, lines);
-    else
-      direct_tick(engine, agents);
-    if (hooks.on_tick_start) hooks.on_tick_start(world, agents.last);
-    if ((end = engine.close_tick())) break;
-    engine.advance();
-    if (hooks.observer) hooks.observer(world, agents.last, engine.metrics());
+  RunEnd end;
+  try {
+    end = tick_to_the_end(engine, agents, lines, hooks);
+  } catch (const WriteError& e) {
+    if (!hooks.at_write_error) throw;
+    hooks.at_write_error(engine, e);
+    result.sim_time_s = world.t();
+    result.ticks = world.tick();
+    result.metrics = engine.metrics();
+    return result;
   }
-  result.end = *end;
-  result.reached_goal = *end == RunEnd::GoalReached;
-  result.stalled = *end == RunEnd::Stalled || *end == RunEnd::Blocked;
+  result.end = end;
+  result.reached_goal = end == RunEnd::GoalReached;
+  result.stalled = end == RunEnd::Stalled || end == RunEnd::Blocked;
   result.sim_time_s = world.t();
   result.ticks = world.tick();
-  if (hooks.at_end) hooks.at_end(engine, *end);
+  result.metrics = engine.metrics();
+  if (hooks.at_end) hooks.at_end(engine, end);
   return result;
 }
 

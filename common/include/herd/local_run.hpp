@@ -1,6 +1,7 @@
 // The whole method in one process, without DDS: the reference the distributed run must match.
 #pragma once
 
+#include "herd/file_io.hpp"
 #include "herd/metrics.hpp"
 #include "herd/run_recorder.hpp"
 #include "herd/sheepdog_controller.hpp"
@@ -8,6 +9,7 @@
 #include "herd/world_model.hpp"
 
 #include <functional>
+#include <optional>
 
 namespace herd {
 
@@ -17,6 +19,7 @@ struct LocalRunResult {
   bool stalled = false;
   double sim_time_s = 0.0;
   std::uint64_t ticks = 0;
+  std::optional<RunMetrics> metrics;  ///< what the run measured, to its last tick
 };
 
 /// Called after every tick with the world, the sheepdog's last step and the metrics so far.
@@ -34,22 +37,22 @@ std::vector<Vec2> sheep_positions(const WorldModel& world);
 /// not integrated. What trajectory.csv records.
 using TickStart = std::function<void(const WorldModel&, const SheepdogStep&)>;
 
-/// Runs the scenario in lockstep to the goal, a stall, or max_time, through the tick engine the
-/// world uses (herd/tick_engine.hpp); `metrics` receives what it measured.
-LocalRunResult run_local(const Scenario& scenario, RunMetrics* metrics = nullptr,
-                         const TickObserver& observer = {}, const TickStart& on_tick_start = {});
-
 /// What a caller of run_local can hook in.
 struct LocalRunHooks {
   TickObserver observer;
   TickStart on_tick_start;
   RunRecorder* recorder = nullptr;  ///< the run's rows and events: the same bytes as the world's
   std::function<void(const TickEngine&, RunEnd)> at_end;  ///< the state the run ended in, and why
+  /// The recorder could not write: the state the run stopped in, and the error; the run ends
+  /// there. Without it the WriteError goes on to run_local's caller.
+  std::function<void(const TickEngine&, const WriteError&)> at_write_error;
   /// A plan whose `clock: simulated` links the run goes through (herd/sim_network.hpp), as the
   /// world does; null, or a plan without such links: every message arrives at once.
   const FaultPlan* plan = nullptr;
   SimDelivery delivery = SimDelivery::Reliable;
 };
-LocalRunResult run_local(const Scenario& scenario, const LocalRunHooks& hooks);
+/// Runs the scenario in lockstep to the goal, a stall, or max_time, through the tick engine the
+/// world uses (herd/tick_engine.hpp).
+LocalRunResult run_local(const Scenario& scenario, const LocalRunHooks& hooks = {});
 
 }  // namespace herd
