@@ -2,7 +2,7 @@
 # The harness (starting the real binaries) and the sensing check are shared with tests/interop.
 add_library(herd_test_harness STATIC harness.cpp sensing_check.cpp external_run.cpp)
 target_include_directories(herd_test_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(herd_test_harness PUBLIC nlohmann_json::nlohmann_json GTest::gtest)
+target_link_libraries(herd_test_harness PUBLIC herd_core nlohmann_json::nlohmann_json GTest::gtest)
 target_compile_definitions(herd_test_harness PRIVATE
   HERD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   HERD_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")

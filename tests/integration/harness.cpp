@@ -1,6 +1,10 @@
 // Starting and watching the project's real binaries from a test.
 #include "harness.hpp"
 
+#include "herd/local_run.hpp"
+
+#include <gtest/gtest.h>
+
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -115,6 +119,13 @@ nlohmann::json read_json(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot read " + path);
   return nlohmann::json::parse(in);
+}
+
+void expect_matches_local_run(const nlohmann::json& summary, const Scenario& scenario, const std::string& what) {
+  const LocalRunResult local = run_local(scenario);
+  EXPECT_EQ(summary["ticks"].get<std::uint64_t>(), local.ticks) << what;
+  EXPECT_DOUBLE_EQ(summary["max_distortion"].get<double>(), local.metrics->max_distortion()) << what;
+  EXPECT_DOUBLE_EQ(summary["cf_travel_m"].get<double>(), local.metrics->cf_travel_m()) << what;
 }
 
 }  // namespace herd::test

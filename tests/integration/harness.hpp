@@ -1,6 +1,8 @@
 // Starting and watching the project's real binaries from a test.
 #pragma once
 
+#include "herd/scenario.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <sys/types.h>
@@ -38,6 +40,9 @@ bool wait_for_text(const std::string& path, const std::string& text, double time
 std::vector<pid_t> find_processes(const std::vector<std::string>& words);
 
 nlohmann::json read_json(const std::string& path);
+/// Expects a DDS run's summary.json to say what run_local computes for `scenario` (lockstep: the
+/// same ticks, distortion and c_F travel, exactly); `what` names the run in a failure.
+void expect_matches_local_run(const nlohmann::json& summary, const Scenario& scenario, const std::string& what = "");
 std::string read_file(const std::string& path);
 void write_file(const std::string& path, const std::string& text);
 

@@ -2,7 +2,6 @@
 // deterministic and equal to the in-process reference.
 #include "harness.hpp"
 
-#include "herd/local_run.hpp"
 
 #include <gtest/gtest.h>
 
@@ -35,6 +34,8 @@ TEST(Runs, OpenFieldReachesGoalIntactWithPlot) {
   const std::string dir = fresh_dir("open_field");
   const auto s = run_scenario("open_field", 21, dir, 0, /*plot=*/true);
   expect_clean_goal(s);
+  // herd run heard the world's RUN_TICKING on herd/control: the cost per tick counts from there.
+  EXPECT_GT(s.value("cpu_per_tick_ms", 0.0), 0.0) << s.dump(2);
   EXPECT_GT(fs::file_size(dir + "/trajectory.png"), 10000u);
   for (const char* f : {"trajectory.csv", "plan.json", "events.log"}) EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
   const std::string events = read_file(dir + "/events.log");
@@ -68,13 +69,7 @@ TEST(Runs, LockstepIsDeterministicAndMatchesTheLocalReference) {
   ASSERT_GT(ta.size(), 1000u);
   EXPECT_TRUE(ta == read_file(b + "/trajectory.csv")) << "trajectory.csv differs between two lockstep runs";
 
-  const Scenario scenario = load_scenario(source("scenarios/corridor.yaml"));
-  WorldModel probe(scenario);
-  RunMetrics metrics(probe);
-  const LocalRunResult local = run_local(scenario, &metrics);
-  EXPECT_EQ(sa["ticks"].get<std::uint64_t>(), local.ticks);
-  EXPECT_DOUBLE_EQ(sa["max_distortion"].get<double>(), metrics.max_distortion());
-  EXPECT_DOUBLE_EQ(sa["cf_travel_m"].get<double>(), metrics.cf_travel_m());
+  expect_matches_local_run(sa, load_scenario(source("scenarios/corridor.yaml")));
 }
 
 }  // namespace

@@ -2,7 +2,6 @@
 // scenarios under routed over DDS, and lockstep determinism of routed against its in-process run.
 #include "harness.hpp"
 
-#include "herd/local_run.hpp"
 
 #include <gtest/gtest.h>
 
@@ -93,13 +92,7 @@ TEST(Strategies, RoutedLockstepIsDeterministicAndMatchesTheLocalReference) {
 
   ScenarioDef def = load_scenario_file(source("scenarios/corridor.yaml"));
   def.dog_strategy = "routed";
-  const Scenario scenario = build_scenario(def);
-  WorldModel probe(scenario);
-  RunMetrics metrics(probe);
-  const LocalRunResult local = run_local(scenario, &metrics);
-  EXPECT_EQ(sa["ticks"].get<std::uint64_t>(), local.ticks);
-  EXPECT_DOUBLE_EQ(sa["max_distortion"].get<double>(), metrics.max_distortion());
-  EXPECT_DOUBLE_EQ(sa["cf_travel_m"].get<double>(), metrics.cf_travel_m());
+  expect_matches_local_run(sa, build_scenario(def));
 }
 
 }  // namespace

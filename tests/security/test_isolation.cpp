@@ -4,7 +4,6 @@
 #include "security_harness.hpp"
 
 #include "herd/dds/topics.hpp"
-#include "herd/local_run.hpp"
 
 #include "herdPubSubTypes.h"
 
@@ -100,12 +99,7 @@ TEST(Isolation, TwoRunsAtOnceWithoutDomainTakeTheirOwn) {
     EXPECT_EQ(s["scenario"].get<std::string>(), name);
     EXPECT_TRUE(s["reached_goal"].get<bool>());
     // Its own trajectory: what the in-process reference computes for that scenario.
-    const Scenario scenario = load_scenario(source("scenarios/" + name + ".yaml"));
-    WorldModel probe(scenario);
-    RunMetrics metrics(probe);
-    const LocalRunResult local = run_local(scenario, &metrics);
-    EXPECT_EQ(s["ticks"].get<std::uint64_t>(), local.ticks) << name;
-    EXPECT_DOUBLE_EQ(s["cf_travel_m"].get<double>(), metrics.cf_travel_m()) << name;
+    expect_matches_local_run(s, load_scenario(source("scenarios/" + name + ".yaml")), name);
   }
 }
 

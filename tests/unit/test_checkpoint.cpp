@@ -60,10 +60,11 @@ TEST(Checkpoint, GoesOnBitForBitFromTheMiddleOfARun) {
   const Scenario s = open_field();
   std::ostringstream whole;
   std::optional<Checkpoint> at;
-  RunMetrics metrics_whole{WorldModel(s)};
-  run_local(s, &metrics_whole, [&](const WorldModel& w, const SheepdogStep& ds, const RunMetrics& m) {
+  LocalRunHooks whole_run;
+  whole_run.observer = [&](const WorldModel& w, const SheepdogStep& ds, const RunMetrics& m) {
     if (w.tick() == 2000) at = snapshot(w, m, ds);
-  });
+  };
+  const RunMetrics metrics_whole = *run_local(s, whole_run).metrics;
   ASSERT_TRUE(at) << "the run ended before t = 20 s";
 
   // Through the file and back, then on from there with fresh objects.
@@ -91,7 +92,11 @@ TEST(Checkpoint, GoesOnBitForBitFromTheMiddleOfARun) {
 
   // The uninterrupted run, to its end.
   WorldModel reference(s);
-  run_local(s, nullptr, {}, [&](const WorldModel& w, const SheepdogStep&) { reference.restore(w.tick(), w.positions(), w.velocities()); });
+  LocalRunHooks reference_run;
+  reference_run.on_tick_start = [&](const WorldModel& w, const SheepdogStep&) {
+    reference.restore(w.tick(), w.positions(), w.velocities());
+  };
+  run_local(s, reference_run);
   EXPECT_EQ(world.tick(), reference.tick());
   for (std::size_t id = 0; id < world.positions().size(); ++id) {
     EXPECT_EQ(world.positions()[id].x(), reference.positions()[id].x()) << "agent " << id;

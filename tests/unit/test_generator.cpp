@@ -288,12 +288,10 @@ struct Herded {
 };
 
 Herded herd_it(const Scenario& s) {
-  WorldModel world(s);
-  RunMetrics metrics(world);
   Herded h;
-  h.result = run_local(s, &metrics);
-  h.max_distortion = metrics.max_distortion();
-  h.contacts = metrics.contacts();
+  h.result = run_local(s);
+  h.max_distortion = h.result.metrics->max_distortion();
+  h.contacts = h.result.metrics->contacts();
   return h;
 }
 

@@ -42,13 +42,12 @@ TEST(Registry, TheInProcessRunDrivesTheSheepLawTheScenarioNames) {
   EXPECT_NE(std::find(names.begin(), names.end(), "test_still"), names.end());
   const Scenario still = build_scenario(parse_scenario(open_field_with_law("test_still"), "still.yaml"));
   const Scenario paper = build_scenario(parse_scenario(open_field_with_law("paper"), "paper.yaml"));
-  WorldModel probe_still(still), probe_paper(paper);
-  RunMetrics m_still(probe_still), m_paper(probe_paper);
-  EXPECT_FALSE(run_local(still, &m_still).reached_goal);
-  EXPECT_TRUE(run_local(paper, &m_paper).reached_goal);
+  const LocalRunResult r_still = run_local(still), r_paper = run_local(paper);
+  EXPECT_FALSE(r_still.reached_goal);
+  EXPECT_TRUE(r_paper.reached_goal);
   // Sheep that never move keep c_F where it began; the paper's law carries it to the goal.
-  EXPECT_LT(m_still.cf_travel_m(), 0.01);
-  EXPECT_GT(m_paper.cf_travel_m(), 10.0);
+  EXPECT_LT(r_still.metrics->cf_travel_m(), 0.01);
+  EXPECT_GT(r_paper.metrics->cf_travel_m(), 10.0);
   EXPECT_THROW(build_scenario(parse_scenario(open_field_with_law("no_such_law"), "x.yaml")), ScenarioError);
 }
 

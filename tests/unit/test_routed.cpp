@@ -173,10 +173,7 @@ TEST(RoutedGeometry, SafeVelocityNeverDrivesIntoAWall) {
 LocalRunResult run_routed(const std::string& resource) {
   ScenarioDef def = load_scenario_file(std::string(HERD_TEST_RESOURCES) + "/strategies/" + resource);
   def.dog_strategy = "routed";
-  const Scenario scenario = build_scenario(def);
-  WorldModel probe(scenario);
-  RunMetrics metrics(probe);
-  return run_local(scenario, &metrics);
+  return run_local(build_scenario(def));
 }
 
 TEST(RoutedStrategy, ADeadEndTheDogCannotGetBehindEndsEarlyAsBlocked) {

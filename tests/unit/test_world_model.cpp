@@ -429,14 +429,14 @@ std::uint64_t hash_positions(const WorldModel& w) {
 
 RunRecord record_run(const Scenario& s) {
   RunRecord r;
-  WorldModel start(s);
-  RunMetrics m(start);
-  r.result = run_local(s, &m, [&r](const WorldModel& w, const SheepdogStep&, const RunMetrics&) {
+  LocalRunHooks hooks;
+  hooks.observer = [&r](const WorldModel& w, const SheepdogStep&, const RunMetrics&) {
     r.hashes.push_back(hash_positions(w));
     r.final_cf = w.c_F();
-  });
-  r.max_distortion = m.max_distortion();
-  r.contacts = m.contacts();
+  };
+  r.result = run_local(s, hooks);
+  r.max_distortion = r.result.metrics->max_distortion();
+  r.contacts = r.result.metrics->contacts();
   return r;
 }
 
