@@ -13,3 +13,10 @@ add_test(NAME docs_reference
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_docs.py
                  --root ${PROJECT_SOURCE_DIR} --keys $<TARGET_FILE:herd_doc_keys> ${HERD_DOC_BINARIES})
 set_tests_properties(docs_reference PROPERTIES LABELS docs TIMEOUT 60)
+
+# Every function of the processes' libraries (world/, herd/) stays under 80 lines, signature to
+# closing brace; the script checks its own parser on a sample first.
+add_test(NAME function_lengths
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/function_lengths.py --self-test --max 80
+                 ${PROJECT_SOURCE_DIR}/world ${PROJECT_SOURCE_DIR}/herd)
+set_tests_properties(function_lengths PROPERTIES LABELS docs TIMEOUT 60)
