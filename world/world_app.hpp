@@ -97,6 +97,7 @@ class WorldApp {
   int finish(const RunEnding& ending);
   int finish_failed(const std::string& reason);
   void announce_end(const RunEnding& ending);
+  void leave_domain();  // closes the participant: the world leaves before its agents
   nlohmann::json summary(const RunEnding& ending) const;
   nlohmann::json transport_summary() const;
   nlohmann::json commands_summary() const;

@@ -58,7 +58,21 @@ int WorldApp::finish(const RunEnding& ending) {
   // Give the durable end announcement a moment to reach everyone before the participant goes.
   // Under message loss the repair can take a few heartbeats.
   writers_.control->raw()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(3, 0));
+  leave_domain();
   return end.exit_code;
+}
+
+// Agents close their participants only once the world's has gone (AgentSession::serve): the
+// world then removes no agent at the end, but each agent removes the world. Dozens of agents
+// removed back to back while their lease timers fire is what aborted Fast DDS 2.9.1's world
+// (PDP.cpp:1140); "left before" counts the participants the world still removed.
+void WorldApp::leave_domain() {
+  const std::size_t before = node_.departures().count();
+  const std::int64_t started = now_ns();
+  node_.close();
+  spdlog::info("left the domain in {:.2f} s, before the agents; participants that left before: {} during the run, "
+               "{} while the world closed",
+               (now_ns() - started) / 1e9, before, node_.departures().count() - before);
 }
 
 void WorldApp::announce_end(const RunEnding& ending) {

@@ -37,10 +37,11 @@ AgentSession::AgentSession(int domain, int agent_id, NodeOptions options)
         announced_.notify_all();
       });
   node_.reader<msg::RunControlPubSubType>(
-      kControlTopic, kDurableReader, [this](msg::RunControl& c, const fdds::SampleInfo&) {
+      kControlTopic, kDurableReader, [this](msg::RunControl& c, const fdds::SampleInfo& info) {
         std::lock_guard<std::mutex> lock(mutex_);
         if (c.state() == msg::RUN_ENDED && c.run_id() == run_id_) {
           spdlog::info("the world ended the run: {}", c.reason());
+          ending_world_ = info.sample_identity.writer_guid().guidPrefix;
           ended_ = true;
         }
       });
@@ -229,7 +230,28 @@ int AgentSession::serve() {
   }
   if (const std::uint64_t n = command_writer_->failures())
     spdlog::warn("{} commands were refused by DDS and never sent (not network loss)", n);
+  if (ended_ && !left_ && !stop_requested()) wait_for_world_to_leave();
   return kExitGoalReached;
+}
+
+// At the end the world leaves first and every agent after it: each agent's Fast DDS then removes
+// one participant, the world's, instead of the world's removing dozens back to back, which in
+// Fast DDS 2.9.1 can race a lease timer against a removal and abort the world (PDP.cpp:1140).
+void AgentSession::wait_for_world_to_leave() {
+  std::optional<ParticipantPrefix> world;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    world = ending_world_;
+  }
+  if (!world) return;
+  const auto since = std::chrono::steady_clock::now();
+  const bool gone = node_.departures().wait_for(*world, kWorldLeaves, [] { return stop_requested(); });
+  const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+  if (gone)
+    spdlog::info("the world's participant left {:.2f} s after the end announcement: leaving too", waited);
+  else if (!stop_requested())
+    spdlog::warn("the world's participant was still there {:.1f} s after the end announcement: leaving anyway",
+                 waited);
 }
 
 }  // namespace herd::dds

@@ -16,6 +16,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <mutex>
@@ -70,6 +71,31 @@ bool MatchCounter::wait_for(int n, std::chrono::milliseconds timeout) const {
   return cv_.wait_for(lock, timeout, [&] { return current_.load() >= n; });
 }
 
+void Departures::left(const ParticipantPrefix& prefix) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    gone_.insert(prefix);
+  }
+  cv_.notify_all();
+}
+
+bool Departures::wait_for(const ParticipantPrefix& prefix, std::chrono::milliseconds timeout,
+                          const std::function<bool()>& give_up) const {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  std::unique_lock<std::mutex> lock(mutex_);
+  while (!gone_.count(prefix)) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= deadline || (give_up && give_up())) return false;
+    cv_.wait_for(lock, std::min<std::chrono::steady_clock::duration>(deadline - now, std::chrono::milliseconds(100)));
+  }
+  return true;
+}
+
+std::size_t Departures::count() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return gone_.size();
+}
+
 // The factory is process-wide: load the profiles once, however many nodes a process makes.
 void load_profiles() {
   static std::once_flag once;
@@ -90,17 +116,23 @@ void load_profiles() {
 }
 
 namespace {
-// Keeps the fault transport's table of who is who on the wire.
+// Notes the participants that leave, and keeps the fault transport's table of who is who on the
+// wire when there is one (`peers`).
 class DiscoveryListener : public fdds::DomainParticipantListener {
  public:
-  explicit DiscoveryListener(std::shared_ptr<PeerRegistry> peers) : peers_(std::move(peers)) {}
+  DiscoveryListener(std::shared_ptr<PeerRegistry> peers, Departures& departures)
+      : peers_(std::move(peers)), departures_(departures) {}
   void on_participant_discovery(fdds::DomainParticipant*,
                                 eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
     using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
+    const bool here = info.status == Status::DISCOVERED_PARTICIPANT || info.status == Status::CHANGED_QOS_PARTICIPANT;
+    if (info.status == Status::REMOVED_PARTICIPANT || info.status == Status::DROPPED_PARTICIPANT)
+      departures_.left(info.info.m_guid.guidPrefix);
+    if (!peers_) return;
     GuidPrefix prefix;
     std::copy(std::begin(info.info.m_guid.guidPrefix.value), std::end(info.info.m_guid.guidPrefix.value),
               prefix.begin());
-    if (info.status == Status::DISCOVERED_PARTICIPANT || info.status == Status::CHANGED_QOS_PARTICIPANT)
+    if (here)
       peers_->add(prefix, Node::process_of(info.info.m_participantName.to_string()));
     else
       peers_->remove(prefix);
@@ -108,6 +140,7 @@ class DiscoveryListener : public fdds::DomainParticipantListener {
 
  private:
   std::shared_ptr<PeerRegistry> peers_;
+  Departures& departures_;
 };
 
 /// Wraps every UDPv4 transport of the participant in the fault transport.
@@ -223,11 +256,12 @@ Node::Node(int domain, const std::string& name, const NodeOptions& options) : op
   qos.name(name);
   use_discovery(qos, options_);
   if (!options_.keys.empty()) add_security(qos, identity_files(options_.keys, options_.process));
+  std::shared_ptr<PeerRegistry> peers;
   if (wire) {
-    auto peers = std::make_shared<PeerRegistry>();
+    peers = std::make_shared<PeerRegistry>();
     install_fault_transport(qos, options_, peers);
-    discovery_ = std::make_unique<DiscoveryListener>(peers);
   }
+  discovery_ = std::make_unique<DiscoveryListener>(peers, departures_);
   participant_ = factory->create_participant(domain, qos, discovery_.get(), fdds::StatusMask::none());
   if (!participant_) throw DdsError("cannot create a DDS participant on domain " + std::to_string(domain));
   // A constructor that throws runs no destructor: whatever fails from here on must not leave a

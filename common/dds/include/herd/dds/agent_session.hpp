@@ -58,7 +58,9 @@ class AgentSession {
 
   /// Says hello until the first observation (again when a new world joins, e.g. one resumed from
   /// its checkpoint), then serves until the world announces the end (0),
-  /// a stop signal (0), or the world vanishes (3). Returns the exit status.
+  /// a stop signal (0), or the world vanishes (3). Returns the exit status. After the end it
+  /// returns once the world's participant has left (at most kWorldLeaves later): the world
+  /// leaves first.
   int serve();
 
   /// Stops answering (no command from now on, not even for an observation being answered) and
@@ -77,10 +79,16 @@ class AgentSession {
   /// worlds announce every second, so one that discovery found a moment later is heard.
   static constexpr std::chrono::milliseconds kRunSettle{1500};
 
+  /// How long an agent waits after the end announcement for the world's participant to leave:
+  /// the world waits up to 3 s for the end's acknowledgments, then closes at once, and a world
+  /// whose leaving goes unheard is dropped when its lease (1.5 s) runs out.
+  static constexpr std::chrono::milliseconds kWorldLeaves{5000};
+
  private:
   void choose_run(std::chrono::steady_clock::time_point deadline);
   void on_observation(const msg::Observation& obs);
   void note_unsent(std::uint64_t tick);
+  void wait_for_world_to_leave();
 
   int agent_id_;
   std::string name_;
@@ -93,6 +101,7 @@ class AgentSession {
   int domain_;
   std::string run_id_;
   std::unique_ptr<Scenario> scenario_;
+  std::optional<ParticipantPrefix> ending_world_;  // the participant that announced the end
   Answer answer_;
   Reader<msg::ScenarioAnnouncement>* scenario_reader_ = nullptr;
   Writer<msg::Command>* command_writer_ = nullptr;

@@ -67,6 +67,24 @@ class MatchCounter {
   std::multiset<ParticipantPrefix> peers_;
 };
 
+/// The remote participants that left (closed, or their lease ran out), as one node heard of it,
+/// for a process that must not close before another has gone (AgentSession::serve).
+class Departures {
+ public:
+  void left(const ParticipantPrefix& prefix);
+  /// Waits until the participant `prefix` has left; false after `timeout`, or as soon as
+  /// `give_up()` (checked every 100 ms) says so.
+  bool wait_for(const ParticipantPrefix& prefix, std::chrono::milliseconds timeout,
+                const std::function<bool()>& give_up) const;
+  /// How many participants left since the node was made.
+  std::size_t count() const;
+
+ private:
+  mutable std::mutex mutex_;
+  mutable std::condition_variable cv_;
+  std::set<ParticipantPrefix> gone_;
+};
+
 /// "timeout", "out of resources", ...: why DDS refused a write.
 std::string return_code_name(int code);
 
@@ -211,6 +229,8 @@ class Node {
   }
 
   fdds::DomainParticipant* participant() { return participant_; }
+  /// The remote participants that left while this node was open.
+  const Departures& departures() const { return departures_; }
   const NodeOptions& options() const { return options_; }
 
   /// "herd-sheep-3" -> "sheep-3": the process name a participant name stands for.
@@ -233,6 +253,7 @@ class Node {
   void set_user_id(fdds::Topic* t, bool writer, int16_t& user_defined_id) const;
 
   NodeOptions options_;
+  Departures departures_;  // before discovery_, whose listener writes it
   std::unique_ptr<fdds::DomainParticipantListener> discovery_;
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
