@@ -19,6 +19,7 @@ add_executable(herd_integration_tests
   test_strategies.cpp
   test_external.cpp
   test_simtime.cpp
+  test_teardown.cpp
 )
 target_link_libraries(herd_integration_tests PRIVATE herd_test_harness herd_dds GTest::gtest_main)
 target_compile_definitions(herd_integration_tests PRIVATE
