@@ -1,6 +1,6 @@
 // Node, Writer and Reader (common/dds node.hpp) over real Fast DDS in one process: callbacks in
 // place before a reader exists, no participant left behind by a failed constructor, refused
-// writes counted apart from sent ones, the unicast star. Domains 170-172, 183.
+// writes counted apart from sent ones, the unicast star, departures. Domains 170-172, 183, 76.
 #include "herd/dds/node.hpp"
 #include "herd/dds/discovery_server.hpp"
 #include "herd/dds/topics.hpp"
@@ -30,6 +30,25 @@ bool eventually(const std::function<bool()>& done, std::chrono::milliseconds wit
   const auto deadline = std::chrono::steady_clock::now() + within;
   while (!done() && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(10ms);
   return done();
+}
+
+// A participant that closes is noted as gone by the others: agents close theirs only once the
+// world's has gone (AgentSession::serve). Domain 76.
+TEST_F(NodeTest, AParticipantThatClosesIsNotedAsGone) {
+  Node stays(76, "herd-test-stays");
+  auto& reader =
+      stays.reader<msg::ClockPubSubType>(kClockTopic, kClockReader, [](msg::Clock&, const fdds::SampleInfo&) {});
+  auto leaves = std::make_unique<Node>(76, "herd-test-leaves");
+  leaves->writer<msg::ClockPubSubType>(kClockTopic, kClockWriter);
+  ASSERT_TRUE(reader.matched().wait_for(1, 5s)) << "the two participants never matched";
+  const ParticipantPrefix prefix = leaves->participant()->guid().guidPrefix;
+  EXPECT_FALSE(stays.departures().wait_for(prefix, 300ms, {})) << "noted as gone while still there";
+  const auto asked = std::chrono::steady_clock::now();
+  EXPECT_FALSE(stays.departures().wait_for(prefix, 5s, [] { return true; }));
+  EXPECT_LT(std::chrono::steady_clock::now() - asked, 1s) << "a wait told to give up went on";
+  leaves->close();
+  EXPECT_TRUE(stays.departures().wait_for(prefix, 5s, {})) << "its leaving went unnoted";
+  EXPECT_GE(stays.departures().count(), 1u);
 }
 
 // A writer of the same participant is matched while the reader is being made: a callback
