@@ -67,6 +67,7 @@ void add_usage(nlohmann::json& s, const Supervisor& sup, const Outcome& out) {
   s["cpu_s"] = cpu_s + cpu_seconds(self);  // every process of the run, startup and shutdown included
   s["context_switches"] = switches + self.ru_nvcsw + self.ru_nivcsw;
   if (!out.external.empty()) s["external_agents"] = out.external;  // cpu_s and the rest leave them out
+  if (!out.died_after_end.empty()) s["died_after_end"] = out.died_after_end;
   const double ticks = s.value("ticks", 0.0);
   if (at_tick_start && ticks > 0) {
     s["cpu_per_tick_ms"] = (s["cpu_s"].get<double>() - at_tick_start->cpu_s) / ticks * 1e3;

@@ -29,6 +29,10 @@ Verdict judge_exit(const Child& c, bool planned, bool world_restarts, const std:
       v.failure = "the world died: " + describe_status(c.status);
   } else if (planned && !exited_cleanly(c.status)) {
     v.note = c.name + " ended as the fault plan says: " + describe_status(c.status);
+  } else if (!exited_cleanly(c.status) && announced) {
+    // The run is over and its outputs are the world's: an agent that dies as it leaves (Fast DDS
+    // 2.9.1 can abort while it removes the world's participant) takes nothing from them.
+    v.after_end = c.name + ": " + describe_status(c.status);
   } else if (!exited_cleanly(c.status)) {
     // Status 0 is an agent that saw the world's end announcement before the world exited.
     v.failure = c.name + " died: " + describe_status(c.status);
@@ -44,6 +48,11 @@ bool judge_ended(Supervisor& sup, FaultScheduler* faults, const RunAnnouncements
     const bool planned = faults && faults->planned_death(c.name);
     const Verdict v = judge_exit(c, planned, faults != nullptr, world.ended());
     if (!v.note.empty()) spdlog::info("{}", v.note);
+    if (!v.after_end.empty()) {
+      spdlog::warn("{} after the world announced the end of the run; the outputs are complete "
+                   "(summary.json died_after_end; docs/troubleshooting.md)", v.after_end);
+      out.died_after_end.push_back(v.after_end);
+    }
     if (v.world_done) {
       out.code = v.code;
       if (out.failure.empty()) out.failure = v.failure;

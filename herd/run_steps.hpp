@@ -119,6 +119,8 @@ struct Outcome {
   std::string failure;  ///< empty: the world ended on its own
   std::optional<Supervisor::Usage> at_tick_start;  ///< usage when ticking started
   std::vector<std::string> external;  ///< agents the user started (--external): no usage known
+  /// Agents that died after the world announced the end: "sheep-11: killed by signal 6 (Aborted)".
+  std::vector<std::string> died_after_end;
 };
 
 /// What one ended child means for the run. `planned`: the fault plan ended it. `announced`: the
@@ -128,6 +130,7 @@ struct Verdict {
   int code = kExitRuntime;
   std::string failure;  ///< empty: no failure
   std::string note;     ///< a planned end, for the log
+  std::string after_end;  ///< an agent that died after the world announced the end: how
 };
 Verdict judge_exit(const Child& child, bool planned, bool world_restarts,
                    const std::optional<AnnouncedEnd>& announced = std::nullopt);

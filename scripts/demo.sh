@@ -6,9 +6,10 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh --run
 BUILD_DIR=${BUILD_DIR:-build}
-# Tests off: no test is compiled and GTest is not needed. scripts/test.sh turns them on again in
-# the same build directory.
-cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHERD_WITH_TESTS=OFF >/dev/null
+# Tests off: no test is compiled and GTest is not needed. Release: without debug information the
+# compile takes half the CPU time. scripts/test.sh turns the tests on again in the same build
+# directory, with debug information (RelWithDebInfo), and so compiles everything once more.
+cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release -DHERD_WITH_TESTS=OFF >/dev/null
 cmake --build "$BUILD_DIR" -j"$(nproc)" --target herd herd-world herd-sheep herd-sheepdog
 scenario=${1:-scenarios/open_field.yaml}
 shift || true

@@ -236,6 +236,18 @@ TEST(JudgeExit, AWorldThatDiesAfterAnnouncingItsEndSaysWhatItAnnounced) {
   EXPECT_EQ(judge_exit(ended("world", 1 << 8), false, false, AnnouncedEnd{"max_time reached", 1}).code, 1);
 }
 
+// After the world's end announcement the run's outputs are written: an agent that dies leaving is
+// noted, not a failure; before it, the same death fails the run.
+TEST(JudgeExit, AnAgentThatDiesAfterTheAnnouncedEndIsNotedNotAFailure) {
+  const Verdict after = judge_exit(ended("sheep-11", SIGABRT), false, false, AnnouncedEnd{"goal reached", 0});
+  EXPECT_TRUE(after.failure.empty()) << after.failure;
+  EXPECT_NE(after.after_end.find("sheep-11"), std::string::npos) << after.after_end;
+  const Verdict before = judge_exit(ended("sheep-11", SIGABRT), false, false);
+  EXPECT_NE(before.failure.find("sheep-11 died"), std::string::npos) << before.failure;
+  EXPECT_TRUE(before.after_end.empty());
+  EXPECT_TRUE(judge_exit(ended("sheep-11", 0), false, false, AnnouncedEnd{"goal reached", 0}).after_end.empty());
+}
+
 TEST(Validate, RefusesContradictoryFlagsWithExitTwo) {
   RunOptions o;
   o.scenario = kOpenField;
