@@ -8,6 +8,9 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# Every library position-independent: the Python module links them into a shared object, and the
+# libraries then share one set of compile flags, so one precompiled header serves them all.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(spdlog REQUIRED)
@@ -21,6 +24,7 @@ if(HERD_WITH_DDS)
 endif()
 
 add_compile_options(-Wall -Wextra)
+include(cmake/precompiled_headers.cmake)
 
 add_subdirectory(common)     # herd_core (no DDS) and herd_dds (the shared DDS glue)
 if(HERD_WITH_DDS)
@@ -32,7 +36,9 @@ if(HERD_WITH_DDS)
   add_subdirectory(herd)     # the user's command
   add_subdirectory(bench)
   include(cmake/install.cmake)  # the C++ SDK: headers, libraries, IDL, profiles, find_package(herd)
+  herd_precompiled_headers(dds herd_dds herd_agent herd_world herd_cli herd_view)
 endif()
+herd_precompiled_headers(core herd_core)
 
 # The Python SDK (python/): on by default when Debian's pybind11-dev is there.
 # Debian's interpreter, not the first python3 on PATH: the module must match the libpython that

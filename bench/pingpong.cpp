@@ -11,6 +11,7 @@
 // round trip is stamped in ping's listener when the echo is taken, against the echoed
 // world_sent_ns, as WorldApp/Inbox stamp the world's round trips; the time the ping main thread
 // then needs to wake up on the condition variable is reported separately (wake_*).
+#include "herd/dds/log.hpp"
 #include "herd/dds/node.hpp"
 #include "herd/dds/process.hpp"
 #include "herd/dds/topics.hpp"
@@ -18,8 +19,8 @@
 
 #include "herdPubSubTypes.h"
 
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
-#include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <chrono>

@@ -7,7 +7,8 @@
 # --- build: the install script demo.sh uses (its run set), then the binaries only --------------
 # Layers from the least to the most often changed, so that a rebuild reuses what it can: the
 # packages (rebuilt only when install-deps.sh changes), then the sources and the compile, which
-# keeps its ccache in a build cache mount so that a source change recompiles only what changed.
+# keeps its ccache in a build cache mount so that a source change recompiles only what changed
+# (without precompiled headers: ccache caches no compile that uses one).
 FROM debian:bookworm AS build
 WORKDIR /src
 COPY scripts/install-deps.sh scripts/
@@ -30,7 +31,7 @@ COPY world/ world/
 ENV CCACHE_DIR=/ccache
 RUN --mount=type=cache,target=/ccache \
     cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHERD_WITH_TESTS=OFF -DHERD_WITH_PYTHON=OFF \
-          -DCMAKE_CXX_COMPILER_LAUNCHER=ccache >/dev/null \
+          -DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DHERD_PRECOMPILED_HEADERS=OFF >/dev/null \
  && cmake --build build -j"$(nproc)" --target herd herd-world herd-sheep herd-sheepdog herd-pingpong herd-static-endpoints \
  && (ccache --show-stats | grep -Ei 'hits|misses' || true)
 

@@ -11,15 +11,15 @@
 #include "view/view_command.hpp"
 
 #include "herd/dds/discovery_server.hpp"
-#include "herd/dds/static_endpoints.hpp"
+#include "herd/dds/log.hpp"
 #include "herd/dds/process.hpp"
+#include "herd/dds/static_endpoints.hpp"
 #include "herd/file_io.hpp"
 #include "herd/plan_json.hpp"
 #include "herd/scenario.hpp"
 #include "herd/strategy_registry.hpp"
 
 #include <nlohmann/json.hpp>
-#include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <cstdio>

@@ -3,10 +3,9 @@
 #include "fault_scheduler.hpp"
 
 #include "herd/dds/convert.hpp"
+#include "herd/dds/log.hpp"
 #include "herd/dds/process.hpp"
 #include "herd/dds/topics.hpp"
-
-#include <spdlog/spdlog.h>
 
 #include <signal.h>
 

@@ -170,12 +170,7 @@ int main(int argc, char** argv) {
   check_cmd->add_option("scenario", scenario, "scenario YAML file")->required();
 
   CLI::App* gen_cmd = add_generate(app, gen);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : kExitBadInput;
-  }
+  if (auto code = parse_command_line(app, argc, argv)) return *code;
   if (*run_cmd && run.scenario.empty() && run.resume.empty()) {
     std::fprintf(stderr, "run: a SCENARIO file is required (or --resume RUN_DIR)\n");
     return kExitBadInput;

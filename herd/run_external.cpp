@@ -1,9 +1,8 @@
 // herd run --external: the command and environment that start each agent herd run leaves out.
 #include "run_steps.hpp"
 
+#include "herd/dds/log.hpp"
 #include "herd/dds/node.hpp"
-
-#include <spdlog/spdlog.h>
 
 #include <cstdio>
 #include <cstdlib>

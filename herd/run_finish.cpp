@@ -3,11 +3,10 @@
 
 #include "paths.hpp"
 
+#include "herd/dds/log.hpp"
 #include "herd/dds/process.hpp"
 #include "herd/file_io.hpp"
 #include "herd/run_files.hpp"
-
-#include <spdlog/spdlog.h>
 
 #include <sys/resource.h>
 

@@ -4,9 +4,8 @@
 
 #include "fault_scheduler.hpp"
 
+#include "herd/dds/log.hpp"
 #include "herd/dds/process.hpp"
-
-#include <spdlog/spdlog.h>
 
 #include <sys/wait.h>
 

@@ -3,13 +3,12 @@
 
 #include "paths.hpp"
 
+#include "herd/dds/log.hpp"
 #include "herd/dds/process.hpp"
 #include "herd/dds/topics.hpp"
 #include "herd/run_files.hpp"
 #include "herd/sim_network.hpp"
 #include "herd/strategy_registry.hpp"
-
-#include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <filesystem>

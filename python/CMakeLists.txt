@@ -1,7 +1,7 @@
 # The `herd` Python module (pybind11): an agent written in Python joins a run through the same
 # AgentSession as herd-sheep. Built into build/python/herd/ (PYTHONPATH=build/python).
-# The module is a shared object: the static libraries it links need position-independent code.
-set_target_properties(herd_core herd_dds herd_msgs PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# The module is a shared object: the static libraries it links are position-independent code
+# (CMakeLists.txt builds every library so).
 
 set(HERD_PYTHON_DIR ${CMAKE_BINARY_DIR}/python/herd)
 pybind11_add_module(herd_python MODULE module.cpp py_scenario.cpp py_agent.cpp)

@@ -6,10 +6,10 @@
 #include "herd/dds/agent_session.hpp"
 #include "herd/dds/convert.hpp"
 #include "herd/dds/fault_transport.hpp"
+#include "herd/dds/log.hpp"
 #include "herd/dds/process.hpp"
 
 #include <pybind11/stl.h>
-#include <spdlog/spdlog.h>
 
 #include <atomic>
 

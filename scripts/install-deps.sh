@@ -16,7 +16,7 @@ esac
 # OpenSSL (herd keys and the credential checks, as Fast DDS's security plugins), cpp-httplib
 # (herd view, linked into herd) and matplotlib (herd run draws trajectory.png and timeline.png).
 run_packages=(
-  build-essential cmake pkgconf
+  build-essential cmake ninja-build pkgconf
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   libeigen3-dev libspdlog-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libssl-dev libcpp-httplib-dev

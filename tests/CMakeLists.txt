@@ -45,6 +45,10 @@ if(HERD_WITH_DDS)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/generate_test.sh $<TARGET_FILE:herd>
                    ${CMAKE_BINARY_DIR}/test-runs/generate)
   set_tests_properties(generate_cli PROPERTIES LABELS cli TIMEOUT 120)
+  # Every process binary's command line: a bad option exits 2 naming it (no DDS traffic).
+  add_test(NAME process_flags
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/process_flags_test.sh ${CMAKE_BINARY_DIR}/bin)
+  set_tests_properties(process_flags PROPERTIES LABELS cli TIMEOUT 60)
   add_subdirectory(containers)
   # The C++ SDK: installed into a prefix under the build tree, examples/cpp built against it,
   # its sheep as sheep 4 and as sheep 1 of open_field (domains 150-152; alone: they are shared).

@@ -2,9 +2,10 @@
 #include "world_app.hpp"
 
 #include "herd/dds/fault_transport.hpp"
+#include "herd/dds/log.hpp"
 #include "herd/dds/process.hpp"
 
-#include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 namespace herd {
 namespace {
@@ -74,7 +75,7 @@ int main(int argc, char** argv) {
   CLI::App app{"herd-world: the world process (kinematics, sensing rule, measurements)"};
   WorldArgs a;
   add_options(app, a);
-  CLI11_PARSE(app, argc, argv);
+  if (auto code = parse_command_line(app, argc, argv)) return *code;
 
   try {
     setup_logging("world", a.common.log_level);

@@ -2,9 +2,8 @@
 #include "world_app.hpp"
 
 #include "herd/dds/convert.hpp"
+#include "herd/dds/log.hpp"
 #include "herd/dds/process.hpp"
-
-#include <spdlog/spdlog.h>
 
 namespace herd::world {
 

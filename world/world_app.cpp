@@ -2,10 +2,9 @@
 #include "world_app.hpp"
 
 #include "herd/dds/fault_transport.hpp"
+#include "herd/dds/log.hpp"
 #include "herd/dds/process.hpp"
 #include "herd/dds/topics.hpp"
-
-#include <spdlog/spdlog.h>
 
 #include <chrono>
 #include <cmath>

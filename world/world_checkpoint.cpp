@@ -1,9 +1,8 @@
 // The world's checkpoints: written every simulation.checkpoint_s, and a resumed world's restore.
 #include "world_app.hpp"
 
+#include "herd/dds/log.hpp"
 #include "herd/dds/process.hpp"
-
-#include <spdlog/spdlog.h>
 
 #include <chrono>
 #include <cstdio>

@@ -4,9 +4,8 @@
 // what summary.json says of whether the run repeats.
 #include "world_app.hpp"
 
+#include "herd/dds/log.hpp"
 #include "herd/dds/process.hpp"
-
-#include <spdlog/spdlog.h>
 
 #include <chrono>
 #include <thread>

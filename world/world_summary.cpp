@@ -1,9 +1,8 @@
 // The end of a world: the last events, the end announcement, and summary.json.
 #include "world_app.hpp"
 
+#include "herd/dds/log.hpp"
 #include "herd/dds/process.hpp"
-
-#include <spdlog/spdlog.h>
 
 #include <cstdlib>
 #include <numeric>

@@ -22,7 +22,7 @@ target_link_libraries(herd_dds PUBLIC herd_core herd_msgs fastrtps fastcdr spdlo
 
 # herd_agent: the C++ SDK (herd/agent.hpp): run_sheep and run_sheepdog, the entry points of
 # herd-sheep and herd-sheepdog and of a user's own agents.
-add_library(herd_agent STATIC src/agent_sheep.cpp src/agent_sheepdog.cpp)
+add_library(herd_agent STATIC src/agent_cli.cpp src/agent_sheep.cpp src/agent_sheepdog.cpp)
 target_link_libraries(herd_agent PUBLIC herd_dds)
 set_target_properties(herd_agent PROPERTIES EXPORT_NAME agent)
 

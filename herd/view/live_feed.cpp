@@ -2,13 +2,13 @@
 #include "live_feed.hpp"
 
 #include "herd/dds/convert.hpp"
+#include "herd/dds/log.hpp"
 #include "herd/dds/topics.hpp"
 #include "herd/plan_json.hpp"
 #include "herd/scenario.hpp"
 #include "herd/sheepdog_controller.hpp"
 
 #include <nlohmann/json.hpp>
-#include <spdlog/spdlog.h>
 
 namespace herd::view {
 

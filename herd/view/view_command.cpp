@@ -3,9 +3,8 @@
 
 #include "../paths.hpp"
 
+#include "herd/dds/log.hpp"
 #include "herd/dds/process.hpp"
-
-#include <spdlog/spdlog.h>
 
 #include <chrono>
 #include <cstdio>

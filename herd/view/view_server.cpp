@@ -1,12 +1,12 @@
 // The HTTP side of `herd view`: static page, replay JSON, live state as Server-Sent Events.
 #include "view_server.hpp"
 
+#include "herd/dds/log.hpp"
 #include "herd/run_files.hpp"
 #include "herd/scenario.hpp"
 
 #include <httplib.h>
 #include <nlohmann/json.hpp>
-#include <spdlog/spdlog.h>
 
 #include <netinet/in.h>
 #include <sys/socket.h>

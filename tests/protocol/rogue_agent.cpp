@@ -8,10 +8,11 @@
 #include "herd/agent.hpp"
 #include "herd/dds/agent_session.hpp"
 #include "herd/dds/convert.hpp"
+#include "herd/dds/log.hpp"
 #include "herd/dds/process.hpp"
 #include "herd/dds/topics.hpp"
 
-#include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include <cmath>
 #include <limits>

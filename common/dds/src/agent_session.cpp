@@ -3,10 +3,9 @@
 #include "herd/dds/agent_session.hpp"
 
 #include "herd/dds/fault_transport.hpp"
+#include "herd/dds/log.hpp"
 #include "herd/dds/process.hpp"
 #include "herd/dds/topics.hpp"
-
-#include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <thread>

@@ -1,13 +1,13 @@
 // The SDK's sheep process: herd-sheep's flags, the session, and one law answering each tick.
 #include "herd/agent.hpp"
 
+#include "agent_cli.hpp"
 #include "herd/dds/agent_session.hpp"
 #include "herd/dds/convert.hpp"
 #include "herd/dds/fault_transport.hpp"
+#include "herd/dds/log.hpp"
 #include "herd/dds/process.hpp"
 #include "herd/dds/topics.hpp"
-
-#include <spdlog/spdlog.h>
 
 #include <memory>
 
@@ -66,15 +66,10 @@ int serve_sheep(const CommonOptions& common, int id, double wait_s, SheepFn law)
 }  // namespace
 
 int run_sheep(int argc, char** argv, SheepFn law, const std::string& program) {
-  CLI::App app{program + ": one sheep of the formation, over DDS"};
-  CommonOptions common;
-  int id = 0;
-  double wait_s = 60.0;
-  app.add_option("--id", id, "this sheep's id in the scenario")->required()->check(CLI::PositiveNumber);
-  app.add_option("--wait", wait_s, "seconds to wait for the scenario announcement")->capture_default_str();
-  add_common_options(app, common);
-  CLI11_PARSE(app, argc, argv);
-  return exit_status_of([&] { return serve_sheep(common, id, wait_s, std::move(law)); });
+  AgentArgs args;
+  if (auto code = parse_agent_args(argc, argv, program + ": one sheep of the formation, over DDS", true, args))
+    return *code;
+  return exit_status_of([&] { return serve_sheep(args.common, args.id, args.wait_s, std::move(law)); });
 }
 
 }  // namespace herd

@@ -2,14 +2,14 @@
 // strategy answering each tick.
 #include "herd/agent.hpp"
 
+#include "agent_cli.hpp"
 #include "herd/dds/agent_session.hpp"
 #include "herd/dds/convert.hpp"
 #include "herd/dds/fault_transport.hpp"
+#include "herd/dds/log.hpp"
 #include "herd/dds/process.hpp"
 #include "herd/dds/topics.hpp"
 #include "herd/local_run.hpp"
-
-#include <spdlog/spdlog.h>
 
 namespace herd {
 
@@ -105,13 +105,9 @@ int serve_sheepdog(const CommonOptions& common, double wait_s, const SheepdogStr
 }  // namespace
 
 int run_sheepdog(int argc, char** argv, SheepdogStrategyFactory factory, const std::string& program) {
-  CLI::App app{program + ": the sheepdog, over DDS"};
-  CommonOptions common;
-  double wait_s = 60.0;
-  app.add_option("--wait", wait_s, "seconds to wait for the scenario announcement")->capture_default_str();
-  add_common_options(app, common);
-  CLI11_PARSE(app, argc, argv);
-  return exit_status_of([&] { return serve_sheepdog(common, wait_s, factory); });
+  AgentArgs args;
+  if (auto code = parse_agent_args(argc, argv, program + ": the sheepdog, over DDS", false, args)) return *code;
+  return exit_status_of([&] { return serve_sheepdog(args.common, args.wait_s, factory); });
 }
 
 }  // namespace herd

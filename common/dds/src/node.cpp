@@ -5,6 +5,7 @@
 #include "herd/dds/writer_profiles.hpp"
 
 #include "herd/dds/fault_transport.hpp"
+#include "herd/dds/log.hpp"
 #include "herd/dds/security.hpp"
 #include "herd/sim_network.hpp"
 
@@ -16,8 +17,6 @@
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <fastdds/statistics/dds/domain/DomainParticipant.hpp>
 #include <fastdds/statistics/topic_names.hpp>
-
-#include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <cstdlib>

@@ -1,11 +1,12 @@
 // Process plumbing every herd binary shares: exit codes, logging, domain id, signals, clocks.
 #include "herd/dds/process.hpp"
 
+#include "herd/dds/log.hpp"
 #include "herd/dds/node.hpp"
 #include "herd/scenario.hpp"
 
+#include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
-#include <spdlog/spdlog.h>
 
 #include <atomic>
 #include <chrono>
@@ -48,6 +49,16 @@ void add_common_options(CLI::App& app, CommonOptions& options) {
                  "HOST:PORT where the world's participant listens (a name is resolved at start): participants are "
                  "found as a unicast star around it, multicast off; the world listens there, every other "
                  "process announces itself there only (herd run passes it from 64 sheep; also: $HERD_HUB)");
+}
+
+std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);  // prints the help, or the message naming the option
+    return code == 0 ? 0 : kExitBadInput;
+  }
+  return std::nullopt;
 }
 
 dds::NodeOptions resolve_node_options(const CommonOptions& options, const std::string& process,

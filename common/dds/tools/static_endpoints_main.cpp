@@ -6,6 +6,8 @@
 #include "herd/file_io.hpp"
 #include "herd/scenario.hpp"
 
+#include <CLI/CLI.hpp>
+
 #include <algorithm>
 #include <cstdio>
 
@@ -18,7 +20,7 @@ int main(int argc, char** argv) {
   app.add_option("--sheep", sheep, "sheep ids 1..N instead of a scenario")->check(CLI::Range(0, 8000));
   app.add_option("--qos", qos, "the run's QoS set (the --qos its processes get)")->capture_default_str();
   app.add_option("--out", out, "the file to write")->required();
-  CLI11_PARSE(app, argc, argv);
+  if (auto code = herd::parse_command_line(app, argc, argv)) return *code;
   if (scenario_file.empty() == (sheep < 0)) {
     std::fprintf(stderr, "error: give exactly one of --scenario and --sheep\n");
     return kExitBadInput;

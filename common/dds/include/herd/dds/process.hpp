@@ -3,14 +3,18 @@
 
 #include "herd/exit_codes.hpp"
 
-#include <CLI/CLI.hpp>
-
 #include <cstdint>
 #include <functional>
 #include <initializer_list>
 #include <vector>
 #include <optional>
 #include <string>
+
+// CLI11 costs each file that includes it several seconds of compile: only the files that build a
+// command line include <CLI/CLI.hpp>.
+namespace CLI {
+class App;
+}
 
 namespace herd {
 
@@ -30,6 +34,11 @@ struct CommonOptions {
 };
 
 void add_common_options(CLI::App& app, CommonOptions& options);
+
+/// Parses the command line into `app`'s options. Returns the exit status when the process ends
+/// here: 0 after --help, kExitBadInput (2) after CLI11's message naming a bad or missing option;
+/// nothing when the process goes on.
+std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv);
 
 /// --domain, else $HERD_DOMAIN, else 0. Throws std::invalid_argument when out of [0, 199].
 int resolve_domain(const CommonOptions& options);
