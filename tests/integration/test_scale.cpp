@@ -139,7 +139,7 @@ HandRun start_by_hand(const std::string& dir, const std::string& d, const std::v
 }
 
 /// Kills sheep 7 once all are present: the world names it, and it alone, within 2 s.
-void expect_killed_sheep_named(const std::string& dir, const std::string& d, HandRun& h) {
+void expect_killed_sheep_named(const std::string& dir, HandRun& h) {
   const std::string events = dir + "/run/events.log";
   ASSERT_TRUE(wait_for_text(events, "all agents present", 60)) << read_file(dir + "/world.log");
   std::this_thread::sleep_for(std::chrono::seconds(2));
@@ -169,7 +169,7 @@ TEST(Scale, AKilledSheepAmongSixtyFourIsNamedByTheWorldWithinTwoSeconds) {
   setenv("ROS_DISCOVERY_SERVER", server.locator().c_str(), 1);
   HandRun h = start_by_hand(dir, d, {});
   unsetenv("ROS_DISCOVERY_SERVER");
-  expect_killed_sheep_named(dir, d, h);
+  expect_killed_sheep_named(dir, h);
   stop_by_hand(d, h);
 }
 
@@ -185,7 +185,7 @@ void expect_killed_sheep_named_under_the_star(const std::string& name, const std
                        60);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   HandRun h = start_by_hand(dir, d, {"--hub", hub, "--discovery", "static", "--static-endpoints", endpoints}, sheep);
-  expect_killed_sheep_named(dir, d, h);
+  expect_killed_sheep_named(dir, h);
   stop_by_hand(d, h);
 }
 
