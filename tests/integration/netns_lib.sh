@@ -1,6 +1,10 @@
 # Shared by the netns ctests (netns_test.sh, netns_star_test.sh): the skip checks, one run of
 # scripts/netns-cluster.sh with its leftover check, and checks on its summary.json.
-# The caller sets SRC, BUILD, CLUSTER and PYTHON, then calls netns_setup WORKNAME.
+# The caller sets SRC and BUILD, then calls netns_setup WORKNAME.
+
+CLUSTER="$SRC/scripts/netns-cluster.sh"
+PYTHON=/usr/bin/python3
+[ -x "$PYTHON" ] || PYTHON="$(command -v python3)"
 
 skip() { echo "SKIP: $*"; exit 77; }
 

@@ -12,9 +12,6 @@ set -uo pipefail
 
 SRC="${1:?usage: netns_test.sh SOURCE_DIR BUILD_DIR}"
 BUILD="${2:?usage: netns_test.sh SOURCE_DIR BUILD_DIR}"
-CLUSTER="$SRC/scripts/netns-cluster.sh"
-PYTHON=/usr/bin/python3
-[ -x "$PYTHON" ] || PYTHON="$(command -v python3)"
 
 # shellcheck source=netns_lib.sh
 source "$(dirname "${BASH_SOURCE[0]}")/netns_lib.sh"
