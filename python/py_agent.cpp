@@ -132,7 +132,7 @@ int Agent::run(pb::object law) {
 struct JoinOptions {
   int id = 0;
   std::optional<int> domain;
-  std::string run_id, qos, transport, keys, faults, discovery, static_endpoints, log_level = "info";
+  std::string run_id, qos, transport, keys, faults, discovery, static_endpoints, hub, log_level = "info";
   double wait_s = 60.0;
 };
 
@@ -146,6 +146,7 @@ std::unique_ptr<Agent> join(const JoinOptions& j) {
   common.faults = j.faults;
   common.discovery = j.discovery;
   common.static_endpoints = j.static_endpoints;
+  common.hub = j.hub;
   common.log_level = j.log_level;
   const std::string name = dds::agent_name(j.id);
   setup_logging(name, common.log_level);
@@ -195,11 +196,12 @@ void bind_agent(pb::module_& m) {
            "(0 run ended, 3 the world vanished or the law raised)");
   m.def("join", [](int id, std::optional<int> domain, std::string run_id, double wait, std::string qos,
                    std::string transport, std::string keys, std::string faults, std::string discovery,
-                   std::string static_endpoints, std::string log_level) {
-    return join({id, domain, run_id, qos, transport, keys, faults, discovery, static_endpoints, log_level, wait});
+                   std::string static_endpoints, std::string log_level, std::string hub) {
+    return join({id, domain, run_id, qos, transport, keys, faults, discovery, static_endpoints, hub, log_level, wait});
   }, pb::arg("id"), pb::arg("domain") = pb::none(), pb::arg("run_id") = "", pb::arg("wait") = 60.0,
         pb::arg("qos") = "", pb::arg("transport") = "", pb::arg("keys") = "", pb::arg("faults") = "",
         pb::arg("discovery") = "", pb::arg("static_endpoints") = "", pb::arg("log_level") = "info",
+        pb::arg("hub") = "",
         "Joins the run on `domain` (else $HERD_DOMAIN, else 0) as sheep `id` (0: the sheepdog); "
         "blocks until the world's scenario arrives, at most `wait` seconds");
 }

@@ -50,6 +50,8 @@ def argument_parser(description, sheep=True):
     p.add_argument("--faults", default="", help="fault plan file")
     p.add_argument("--discovery", default="", help="simple or static")
     p.add_argument("--static-endpoints", default="", help="static endpoint file (--discovery static)")
+    p.add_argument("--hub", default="", help="ADDRESS:PORT of the world's participant: discovery as a unicast "
+                   "star (default $HERD_HUB; herd run passes it from 64 sheep)")
     return p
 
 
@@ -58,7 +60,7 @@ def join_from(args, agent_id=None):
     return join(args.id if agent_id is None else agent_id, domain=args.domain, run_id=args.run_id,
                 wait=args.wait, qos=args.qos, transport=args.transport, keys=args.keys,
                 faults=args.faults, discovery=args.discovery, static_endpoints=args.static_endpoints,
-                log_level=args.log_level)
+                hub=args.hub, log_level=args.log_level)
 
 
 def main(make_law, description, sheep=True, argv=None):

@@ -44,16 +44,18 @@ std::string agent_line(const std::string& printed, const std::string& name, cons
 
 ExternalRun run_external(const std::string& scenario, const std::string& name, int domain,
                          const std::vector<std::string>& agent, const std::string& dir,
-                         const std::vector<std::string>& env, double timeout_s) {
+                         const std::vector<std::string>& env, double timeout_s,
+                         const std::vector<std::string>& herd_args) {
   ExternalRun r;
   r.dir = dir;
   const std::string herd_log = dir + ".herd.log", agent_log = dir + ".agent.log";
   // The child truncates its log only once it runs: a previous run's line must not be read first.
   std::remove(herd_log.c_str());
   std::remove(agent_log.c_str());
-  const pid_t herd = spawn({bin("herd"), "run", scenario, "--mode", "lockstep", "--no-plot", "--domain",
-                            std::to_string(domain), "--out", dir, "--external", name, "--startup-timeout", "60"},
-                           herd_log);
+  std::vector<std::string> argv{bin("herd"), "run", scenario, "--mode", "lockstep", "--no-plot", "--domain",
+                                std::to_string(domain), "--out", dir, "--external", name, "--startup-timeout", "60"};
+  argv.insert(argv.end(), herd_args.begin(), herd_args.end());
+  const pid_t herd = spawn(argv, herd_log);
   r.command = printed_command(herd_log, name, 60.0);
   const std::string line = agent_line(r.command, name, agent, env);
   if (line.empty()) {

@@ -21,10 +21,12 @@ struct ExternalRun {
 
 /// `herd run SCENARIO --external NAME` on `domain` into `dir`; the shell line it prints for NAME
 /// is run with `agent` (an argv prefix, e.g. {python3, sheep.py}) in place of herd's binary, so
-/// that the agent gets the printed environment and flags. `env` (NAME=VALUE) is added to it.
+/// that the agent gets the printed environment and flags. `env` (NAME=VALUE) is added to it;
+/// `herd_args` go to herd run (`--discovery star` ...).
 ExternalRun run_external(const std::string& scenario, const std::string& name, int domain,
                          const std::vector<std::string>& agent, const std::string& dir,
-                         const std::vector<std::string>& env = {}, double timeout_s = 240.0);
+                         const std::vector<std::string>& env = {}, double timeout_s = 240.0,
+                         const std::vector<std::string>& herd_args = {});
 
 /// The same scenario with every agent herd's own (lockstep, UDP as an external run takes it).
 Result run_all_herd(const std::string& scenario, int domain, const std::string& dir);

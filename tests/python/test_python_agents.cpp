@@ -59,6 +59,18 @@ TEST_F(PythonAgents, ColeaderSheep1InPythonReachesTheGoalLikeAllHerd) {
   expect_like_all_herd(1, 157);
 }
 
+// From 64 sheep herd run makes discovery a star and prints --hub (and static endpoints) on the
+// start line: the Python sheep takes that line as it is, here with the star asked for by name.
+TEST(PythonFlags, ThePrintedStarLineWithHubStartsThePythonSheep) {
+  SKIP_WITHOUT_MODULE();
+  const ExternalRun r = run_external(kScenario, "sheep-4", 159, python("examples/python/sheep.py"),
+                                     fresh_dir("python-star"), python_path(), 240.0, {"--discovery", "star"});
+  ASSERT_NE(r.command.find("--hub "), std::string::npos) << r.command << "\n" << r.herd.output;
+  ASSERT_EQ(r.herd.exit_code, 0) << r.herd.output << "\nagent:\n" << r.agent_log;
+  EXPECT_EQ(r.agent_exit, 0) << r.agent_log;
+  EXPECT_GT(answered_ticks(r.dir, "sheep-4"), 0);
+}
+
 TEST(PythonLaw, ALawThatRaisesEndsTheAgentWithExit3AndATraceback) {
   SKIP_WITHOUT_MODULE();
   const ExternalRun r = run_external(kScenario, "sheep-2", 158, python("tests/python/raising_law.py"),
