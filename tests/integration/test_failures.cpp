@@ -85,6 +85,13 @@ TEST(Failures, SheepWithAnIdTheScenarioLacksExitsTwo) {
   EXPECT_NE(r.output.find("no sheep 9"), std::string::npos) << r.output;
 }
 
+// The agent joins again with a new participant after 1 s; the message names the whole --wait.
+TEST(Failures, SheepWithoutAWorldSaysItWaitedTheWholeWait) {
+  const Result r = run({bin("herd-sheep"), "--id", "1", "--domain", "189", "--wait", "2"}, 30);
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("within 2 s (no world found"), std::string::npos) << r.output;
+}
+
 TEST(Failures, WorldNamesMissingAgentsAfterStartupTimeout) {
   const std::string dir = fresh_dir("startup_timeout");
   const Result r = run({bin("herd-world"), "--scenario", source("scenarios/open_field.yaml"), "--out", dir,

@@ -52,7 +52,8 @@ void AgentSession::accept_only_run(const std::string& run_id) {
   if (announcement_ && announcement_->run_id() != run_id) announcement_.reset();
 }
 
-const Scenario& AgentSession::wait_for_scenario(std::chrono::milliseconds timeout) {
+const Scenario& AgentSession::wait_for_scenario(std::chrono::milliseconds timeout,
+                                                std::chrono::milliseconds waited_before) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   std::optional<msg::ScenarioAnnouncement> a;
   while (!a) {
@@ -60,7 +61,7 @@ const Scenario& AgentSession::wait_for_scenario(std::chrono::milliseconds timeou
     if (std::chrono::steady_clock::now() > deadline)
       throw DdsError("no scenario announced on " + kScenarioTopic +
                      (wanted_run_.empty() ? "" : " for run " + wanted_run_) + " within " +
-                     std::to_string(timeout.count() / 1000) + " s (" +
+                     fmt::format("{:g}", (timeout + waited_before).count() / 1e3) + " s (" +
                      (scenario_reader_->matched().current() == 0
                           ? "no world found on this domain: is herd-world running, and is discovery reaching it?"
                           : "a world is matched but announced no scenario for this run") +
@@ -116,7 +117,7 @@ std::unique_ptr<AgentSession> AgentSession::join(int domain, int agent_id, const
     // The world announces every second: a participant that has heard nothing by now was either
     // never matched with the world, or matched on its side only (the world never learnt of it).
     try {
-      session->wait_for_scenario(last ? std::max(left, std::chrono::milliseconds(0)) : rejoin_after);
+      session->wait_for_scenario(last ? std::max(left, std::chrono::milliseconds(0)) : rejoin_after, timeout - left);
       return session;
     } catch (const DdsError&) {
       if (last || stop_requested()) throw;

@@ -41,8 +41,10 @@ class AgentSession {
   /// Blocks until the world's scenario announcement arrives and builds it. Without
   /// accept_only_run, it listens kRunSettle longer and takes the one run announced (and logs
   /// which). Throws ScenarioError when it does not validate, DdsError on timeout or stop signal,
-  /// AmbiguousRun when several runs are announced.
-  const Scenario& wait_for_scenario(std::chrono::milliseconds timeout);
+  /// AmbiguousRun when several runs are announced. `waited_before`: how long the caller has
+  /// waited already (an earlier participant), so that the timeout's message names the whole wait.
+  const Scenario& wait_for_scenario(std::chrono::milliseconds timeout,
+                                    std::chrono::milliseconds waited_before = std::chrono::milliseconds(0));
 
   /// A session with its scenario (wait_for_scenario done), of the run `run_id` (empty: any).
   /// A participant that has no scenario after `rejoin_after` is replaced by a new one: with a
