@@ -1,7 +1,7 @@
 name: loss_sweep
 scenarios: [scenarios/open_field.yaml, scenarios/corridor.yaml]   # relative to the current directory, else to this file's directory (or its parent)
-loss: [0, 0.05, 0.1, 0.2, 0.3, 0.5]     # Bernoulli loss on every link (from: any, to: any)
+loss: [0, 0.05, 0.1, 0.2, 0.3, 0.5]     # Bernoulli loss on the wire, every link; loss 0 runs in-process (docs/sweeps.md)
 qos: [reliable, best_effort]
 seeds: [1, 2, 3]                         # repetitions; each seed is the fault plan's seed
 link: {from: any, to: any}               # optional: which link gets the loss
-max_time: 300                            # optional: accepted; herd run has no flag to pass it on
+max_time: 300                            # simulated s: each run's simulation.max_time (it ends there, not reached)

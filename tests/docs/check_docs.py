@@ -6,7 +6,15 @@
   loaders' own list, printed by herd_doc_keys;
 - every option of every --help (herd and each subcommand, herd-world, herd-sheep, herd-sheepdog)
   appears in that command's section of docs/cli.md;
-- every relative link in README.md and docs/*.md resolves (file and, for .md files, heading).
+- every relative link in README.md and docs/*.md resolves (file and, for .md files, heading);
+- every environment variable the C++ and Python sources read (getenv, os.environ, and every
+  "HERD_..." name they spell) is in docs/cli.md's environment table, and every variable there is
+  read;
+- every option of the scripts and tools (TOOLS below: their argument parsers, or --help) appears
+  in the section of its page, and every option in an `option` table of that section is the tool's;
+- every image under docs/img is linked from a page.
+The keys of summary.json against docs/outputs.md are checked by check_summary_keys.py, which
+runs herd.
 """
 import argparse
 import pathlib
@@ -17,11 +25,32 @@ import sys
 HERD_SUBCOMMANDS = ["run", "keys", "sweep", "view", "export", "plan", "check", "generate"]
 
 
+def table_cells(line):
+    """The cells of a markdown table row (None for another line); `\\|` is not a separator."""
+    if not line.startswith("|"):
+        return None
+    return [c.strip().replace("\\|", "|") for c in re.split(r"(?<!\\)\|", line.strip().strip("|"))]
+
+
+def first_column(text, header):
+    """First cells of the rows of every table whose header's first cell is `header`."""
+    cells_out, in_table = [], False
+    for line in text.splitlines():
+        cells = table_cells(line)
+        if cells is None:
+            in_table = False
+        elif cells[0].lower() == header:
+            in_table = True
+        elif in_table and not set(cells[0]) <= set("-: "):
+            cells_out.append(cells[0])
+    return cells_out
+
+
 def key_tables(page):
     """First-column `names` of every table whose header's first cell is 'key'."""
     keys, in_table = set(), False
     for line in page.read_text().splitlines():
-        cells = [c.strip() for c in line.strip().strip("|").split("|")] if line.startswith("|") else None
+        cells = table_cells(line)
         if cells is None:
             in_table = False
         elif cells[0].lower() == "key":
@@ -115,11 +144,121 @@ def check_links(root, problems):
                 problems.append(f"{page.relative_to(root)}: link {target}: no heading #{anchor} in {path or page.name}")
 
 
+SOURCE_DIRS = ["common", "world", "herd", "agents", "sheepdog", "python", "examples"]
+SOURCE_SUFFIXES = {".cpp", ".hpp", ".c", ".h", ".py"}
+
+
+def read_variables(root):
+    """Environment variables the C++ and Python sources read, by name: {name: a file reading it}."""
+    found = {}
+    pattern = re.compile(r'(?:getenv|environ\.get|environ\[|setenv)\(?\s*"([A-Z][A-Z0-9_]*)"|"(HERD_[A-Z0-9_]+)"')
+    for d in SOURCE_DIRS:
+        for f in sorted((root / d).rglob("*")):
+            if f.suffix in SOURCE_SUFFIXES and f.is_file():
+                for m in pattern.finditer(f.read_text(errors="replace")):
+                    found.setdefault(m.group(1) or m.group(2), str(f.relative_to(root)))
+    return found
+
+
+def check_environment(root, problems):
+    page = root / "docs/cli.md"
+    text = page.read_text()
+    section = text[text.index("## Environment"):] if "## Environment" in text else ""
+    documented = set()
+    for cell in first_column(section, "variable"):
+        documented.update(re.findall(r"`([A-Z][A-Z0-9_]*)`", cell))
+    read = read_variables(root)
+    for name in sorted(set(read) - documented):
+        problems.append(f"docs/cli.md: {read[name]} reads the environment variable {name}, which the "
+                        "'Environment' table does not list")
+    for name in sorted(documented - set(read)):
+        problems.append(f"docs/cli.md: the 'Environment' table lists {name}, which no C++ or Python source reads")
+
+
+# Each script and tool, the page that documents it and the heading of its section there.
+TOOLS = [
+    ("scripts/bench.sh", "docs/performance.md", "`./scripts/bench.sh`"),
+    ("scripts/netns-cluster.sh", "docs/deployment.md", "Hosts emulated with network namespaces"),
+    ("docker/run-local.sh", "docs/deployment.md", "One container per process: `run-local.sh`"),
+    ("scripts/gen-compose.sh", "docs/deployment.md", "Compose files"),
+    ("scripts/gen-k8s.sh", "docs/deployment.md", "Kubernetes"),
+    ("scripts/plot_sweep.py", "docs/sweeps.md", "Plots of any axis against any metric"),
+    ("scripts/plot_run.py", "docs/outputs.md", "The plots: `scripts/plot_run.py`"),
+    ("herd-static-endpoints", "docs/static-discovery.md", "Using it by hand"),
+]
+OPTION = r"--[a-z][a-z0-9-]*"
+
+
+def tool_options(root, tool, binaries):
+    """The options a tool takes, from its own parser: the case arms (and `= --x` tests) of a shell
+    script, add_argument of a Python script, --help of a binary. --help itself is left out."""
+    if not tool.startswith(("scripts/", "docker/")):
+        if not binaries.get(tool):
+            return None
+        return help_options([binaries[tool], "--help"]) - {"--help"}
+    text = (root / tool).read_text()
+    if tool.endswith(".py"):
+        opts = set(re.findall(r'add_argument\(\s*"(' + OPTION + ')"', text))
+    else:
+        opts = set(re.findall(r"^\s*(?:-\w\|)?(" + OPTION + r")(?:\|" + OPTION + r")*\)", text, re.M))
+        opts |= set(re.findall(r'= (' + OPTION + r') \]', text))
+        for arm in re.findall(r"^\s*((?:" + OPTION + r"\|)+" + OPTION + r")\)", text, re.M):
+            opts.update(arm.split("|"))
+    return opts - {"--help"}
+
+
+def section(text, heading):
+    """From the heading (any level) to the next heading of the same or a higher level."""
+    m = re.search(r"^(#+) " + re.escape(heading) + r"\s*$", text, re.M)
+    if not m:
+        return None
+    rest = text[m.end():]
+    end = re.search(r"^#{1," + str(len(m.group(1))) + r"} ", rest, re.M)
+    return rest[:end.start()] if end else rest
+
+
+def mentions(text, opt):
+    return re.search(re.escape(opt) + r"(?![a-z0-9-])", text) is not None
+
+
+def check_tools(root, binaries, problems):
+    for tool, page, heading in TOOLS:
+        opts = tool_options(root, tool, binaries)
+        if opts is None:
+            print(f"note: {tool} not built: its options are not checked")
+            continue
+        if not opts:
+            problems.append(f"{tool}: no options found in its parser (the docs test reads them from it)")
+        text = section((root / page).read_text(), heading)
+        if text is None:
+            problems.append(f"{page}: no section '{heading}', where {tool} is documented")
+            continue
+        for opt in sorted(opts):
+            if not mentions(text, opt):
+                problems.append(f"{page}: section '{heading}' does not mention {opt} of {tool}")
+        for cell in first_column(text, "option"):
+            for opt in re.findall(OPTION, cell):
+                if opt != "--help" and opt not in opts:
+                    problems.append(f"{page}: section '{heading}' documents {opt}, which {tool} does not take")
+
+
+def check_images(root, problems):
+    linked = set()
+    pages = [root / "README.md"] + sorted((root / "docs").glob("*.md"))
+    for page in pages:
+        for target in re.findall(r"\]\(([^)\s]+)\)", page.read_text()):
+            if not re.match(r"[a-z]+:", target):
+                linked.add((page.parent / target.partition("#")[0]).resolve())
+    for img in sorted((root / "docs/img").rglob("*")):
+        if img.suffix in (".png", ".svg", ".jpg", ".gif") and img.resolve() not in linked:
+            problems.append(f"{img.relative_to(root)}: linked from no page (link it where it belongs, or delete it)")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--root", required=True)
     ap.add_argument("--keys", required=True, help="the herd_doc_keys binary")
-    for b in ("herd", "world", "sheep", "sheepdog"):
+    for b in ("herd", "world", "sheep", "sheepdog", "static-endpoints"):
         ap.add_argument(f"--{b}")
     a = ap.parse_args()
     root = pathlib.Path(a.root)
@@ -131,6 +270,9 @@ def main():
     else:
         print("note: built without the DDS binaries: docs/cli.md is not checked")
     check_links(root, problems)
+    check_environment(root, problems)
+    check_tools(root, {"herd-static-endpoints": a.static_endpoints}, problems)
+    check_images(root, problems)
     for p in problems:
         print(p)
     print(f"{len(problems)} problem(s)")
