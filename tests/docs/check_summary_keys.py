@@ -12,7 +12,7 @@ object is one key) and checks both ways against the key tables of docs/outputs.m
   summary.json (world/, herd/, common/src/).
 
 The page's notation (docs/outputs.md says it too): `{a,b}` is each of the names in braces, an
-upper-case segment (`NAME`, `KIND`) any name, and a key whose unit cell is `percentiles` has the
+upper-case word (`NAME`, `KIND`) any name, and a key whose unit cell is `percentiles` has the
 keys p50, p95, p99, max and samples below it.
 """
 import argparse
@@ -78,11 +78,11 @@ def flatten(value, prefix=""):
 
 
 def placeholder(segment):
-    return re.fullmatch(r"[A-Z][A-Z_]*", segment) is not None
+    return re.fullmatch(r"[A-Z]{2,}", segment) is not None  # NAME, KIND; not R_F
 
 
 def prefix_matches(key, pattern):
-    """The key's segments are the pattern's first ones (upper-case segments match any name)."""
+    """The key's segments are the pattern's first ones (upper-case words match any name)."""
     ks, ps = key.split("."), pattern.split(".")
     return len(ks) <= len(ps) and all(k == p or placeholder(p) for k, p in zip(ks, ps))
 
