@@ -12,7 +12,7 @@
   read;
 - every option of the scripts and tools (TOOLS below: their argument parsers, or --help) appears
   in the section of its page, and every option in an `option` table of that section is the tool's;
-- every image under docs/img is linked from a page.
+- every image under docs/img is linked from a page, and every page of docs/ from docs/README.md.
 The keys of summary.json against docs/outputs.md are checked by check_summary_keys.py, which
 runs herd.
 """
@@ -254,6 +254,17 @@ def check_images(root, problems):
             problems.append(f"{img.relative_to(root)}: linked from no page (link it where it belongs, or delete it)")
 
 
+def check_index(root, problems):
+    index = root / "docs/README.md"
+    if not index.exists():
+        problems.append("docs/README.md: missing (the index of every page)")
+        return
+    linked = {t.partition("#")[0] for t in re.findall(r"\]\(([^)\s]+)\)", index.read_text())}
+    for page in sorted((root / "docs").glob("*.md")):
+        if page.name != "README.md" and page.name not in linked:
+            problems.append(f"docs/README.md: does not link {page.name} (every page is in its index)")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--root", required=True)
@@ -273,6 +284,7 @@ def main():
     check_environment(root, problems)
     check_tools(root, {"herd-static-endpoints": a.static_endpoints}, problems)
     check_images(root, problems)
+    check_index(root, problems)
     for p in problems:
         print(p)
     print(f"{len(problems)} problem(s)")
