@@ -31,6 +31,7 @@ add_library(herd_core STATIC
   src/generator.cpp
   src/generator_cluttered.cpp
   src/file_io.cpp
+  src/state_digest.cpp
   src/tick_engine.cpp
   src/tick_engine_sim.cpp
   src/run_summary.cpp

@@ -167,7 +167,8 @@ void bind_observation(pb::module_& m) {
       .value("POSITIONING", Phase::Positioning)
       .value("PUSHING", Phase::Pushing)
       .value("DONE", Phase::Done)
-      .value("STALLED", Phase::Stalled);
+      .value("STALLED", Phase::Stalled)
+      .value("BLOCKED", Phase::Blocked);
   pb::class_<Observation>(m, "Observation", "what the world lets this agent see at one tick")
       .def_readonly("tick", &Observation::tick)
       .def_readonly("seq", &Observation::seq)

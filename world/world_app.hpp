@@ -74,6 +74,7 @@ class WorldApp {
   void collect_realtime();
   void take(int id, const Inbox::Arrival& arrival, const char* status);
   void take_late();
+  void reject(int id, const std::string& what);  // commands_rejected, and a line in events.log
   void settle_pending(bool all);
   // Agents and faults between ticks (world_agents.cpp)
   void handle_notices();

@@ -21,6 +21,7 @@ void WorldApp::restore(const Checkpoint& c) {
   engine_.world().restore(c.tick, c.positions, c.velocities);
   engine_.metrics().restore(c.metrics);
   engine_.restore(c.phase, c.waypoint, c.in_contact);
+  engine_.restore_judgement(c.claims_refused, c.state_digest);
   ledger_.restore(c.ledger);
   windows_ = c.windows;
   deadline_.restore(c.deadline);
@@ -68,6 +69,8 @@ void WorldApp::write_checkpoint() {
   c.velocities = world().velocities();
   c.phase = engine_.phase();
   c.waypoint = engine_.waypoint();
+  c.claims_refused = engine_.claims_refused();
+  c.state_digest = engine_.state_digest().value();
   c.metrics = engine_.metrics().state();
   c.ledger = ledger_.state();
   c.in_contact = engine_.in_contact();

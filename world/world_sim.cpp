@@ -35,10 +35,7 @@ std::vector<bool> WorldApp::show_simulated() {
 
 void WorldApp::collect_simulated() {
   settle_arrivals(show_simulated());
-  for (int id : engine_.apply_arrived(ledger_.up())) {
-    ledger_.rejected(id);
-    recorder_.event(t(), "rejected a command that is not finite from " + agent_name(id));
-  }
+  for (int id : engine_.apply_arrived(ledger_.up())) reject(id, "that is not finite");
 }
 
 }  // namespace herd::world

@@ -163,6 +163,7 @@ nlohmann::json WorldApp::agents_summary() const {
     per_agent[agent_name(id)] = {{"contacts", engine_.metrics().contacts_per_agent().at(id)},
                                  {"commands_missed", a.missed},
                                  {"commands_rejected", a.rejected},
+                                 {"claims_refused", engine_.claims_refused(id)},
                                  {"commands_late", a.late},
                                  {"commands_lost", counts[id].commands.lost()},
                                  {"commands_wrong_tick", counts[id].wrong_tick},

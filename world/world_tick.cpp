@@ -56,16 +56,27 @@ void WorldApp::take(int id, const Inbox::Arrival& arrival, const char* status) {
   if (std::string(status) != "ok") return;
   ledger_.answered(id);
   if (!ledger_.agent(id).up) mark_up(id, "its commands arrive again");
+  // A sheep's phase and waypoint mean nothing; the sheepdog's must be ones the world knows.
+  const std::optional<Phase> phase = dds::phase_from_msg(c.phase());
+  if (id == kSheepdogId && (!phase || !engine_.valid_waypoint(c.waypoint())))
+    return reject(id, phase ? "with a waypoint the scenario does not have (" + std::to_string(c.waypoint()) +
+                                  "; it has 0.." + std::to_string(engine_.waypoint_count() - 1) + ")"
+                            : "with a phase the world does not know (" + std::to_string(int(c.phase())) + ")");
+  const Phase guidance = phase.value_or(Phase::Positioning);
   if (engine_.simulated()) {
     // It sets off back to the world in simulated time; it moves the agent when it arrives.
-    engine_.answer(id, {dds::from_msg(c.velocity()), dds::from_msg(c.phase()), c.waypoint(), shown_state_tick_[id]});
+    engine_.answer(id, {dds::from_msg(c.velocity()), guidance, c.waypoint(), shown_state_tick_[id]});
     return;
   }
-  if (!engine_.command(id, dds::from_msg(c.velocity()))) {
-    ledger_.rejected(id);
-    recorder_.event(t(), "rejected a command that is not finite from " + agent_name(id));
-  }
-  if (id == kSheepdogId) engine_.guidance(dds::from_msg(c.phase()), c.waypoint());
+  if (!engine_.command(id, dds::from_msg(c.velocity()))) reject(id, "that is not finite");
+  if (id == kSheepdogId) engine_.guidance(guidance, c.waypoint());
+}
+
+// The agent's previous velocity (and the sheepdog's previous guidance) stays; the run goes on.
+void WorldApp::reject(int id, const std::string& what) {
+  ledger_.rejected(id);
+  const std::uint64_t n = ledger_.agent(id).rejected;
+  if (n <= 20 || n % 100 == 0) recorder_.event(t(), "rejected a command " + what + " from " + agent_name(id));
 }
 
 void WorldApp::collect_lockstep() {

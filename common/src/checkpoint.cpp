@@ -1,6 +1,8 @@
 // A world checkpoint as JSON: written through a temporary file and a rename, read back strictly.
 #include "herd/checkpoint.hpp"
 
+#include "herd/state_digest.hpp"
+
 #include "herd/file_io.hpp"
 
 #include "herd/scenario.hpp"
@@ -151,6 +153,7 @@ json to_json(const Checkpoint& c) {
     const AgentRecord& a = c.ledger.agents[id];
     agents.push_back({{"up", a.up}, {"consecutive_misses", a.consecutive_misses}, {"missed", a.missed},
                       {"rejected", a.rejected}, {"late", a.late}, {"observations_sent", a.observations_sent},
+                      {"claims_refused", id < c.claims_refused.size() ? c.claims_refused[id] : 0},
                       {"in_contact", id < c.in_contact.size() && c.in_contact[id]}});
   }
   json pending = json::array();
@@ -170,6 +173,7 @@ json to_json(const Checkpoint& c) {
           {"positions", xys(c.positions)},
           {"velocities", xys(c.velocities)},
           {"sheepdog", {{"phase", to_string(c.phase)}, {"waypoint", c.waypoint}}},
+          {"state_digest", StateDigest::from(c.state_digest).hex()},
           {"metrics",
            {{"max_distortion", m.max_distortion}, {"distortion_sum", m.distortion_sum},
             {"distortion_now", m.distortion_now}, {"samples", m.samples}, {"contacts", contacts},
@@ -214,6 +218,8 @@ Checkpoint checkpoint_from_json(const json& j, const std::string& source, int ag
   const Node dog = root.at("sheepdog");
   c.phase = phase_named(dog.at("phase"));
   c.waypoint = dog.at("waypoint").count();
+  if (!StateDigest::parse(root.at("state_digest").text(), c.state_digest))
+    root.at("state_digest").fail("must be 16 lower-case hex digits");
   const Node m = root.at("metrics");
   RunMetrics::State& s = c.metrics;
   s.max_distortion = m.at("max_distortion").number();
@@ -241,6 +247,7 @@ Checkpoint checkpoint_from_json(const json& j, const std::string& source, int ag
     ag.late = a.at("late").count();
     ag.observations_sent = a.at("observations_sent").count();
     c.in_contact.push_back(a.at("in_contact").boolean());
+    c.claims_refused.push_back(a.at("claims_refused").count());
     c.ledger.agents.push_back(ag);
   }
   const Node pending = root.at("pending");

@@ -136,6 +136,7 @@ LocalRunResult run_local(const Scenario& scenario, const LocalRunHooks& hooks) {
     result.sim_time_s = world.t();
     result.ticks = world.tick();
     result.metrics = engine.metrics();
+    result.state_digest = engine.state_digest().hex();
     return result;
   }
   result.end = end;
@@ -144,6 +145,7 @@ LocalRunResult run_local(const Scenario& scenario, const LocalRunHooks& hooks) {
   result.sim_time_s = world.t();
   result.ticks = world.tick();
   result.metrics = engine.metrics();
+  result.state_digest = engine.state_digest().hex();
   if (hooks.at_end) hooks.at_end(engine, end);
   return result;
 }

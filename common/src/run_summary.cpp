@@ -1,6 +1,7 @@
 // The part of summary.json every run has (herd/run_summary.hpp).
 #include "herd/run_summary.hpp"
 
+#include "herd/agent_name.hpp"
 #include "herd/plan_json.hpp"
 
 namespace herd {
@@ -43,6 +44,10 @@ nlohmann::json run_summary(const Scenario& scenario, const TickEngine& engine, c
   s["startup_s"] = times.startup_s;
   s["real_time_factor"] = times.ticking_s > 0 ? engine.world().t() / times.ticking_s : 0.0;
   s.update(outcome_figures(scenario, engine.world(), engine.metrics()));
+  s["state_digest"] = engine.state_digest().hex();
+  // The world process replaces this with its own per-agent figures, claims_refused among them.
+  for (int id = 0; id <= engine.world().sheep_count(); ++id)
+    s["agents"][agent_name(id)]["claims_refused"] = engine.claims_refused(id);
   if (engine.simulated()) s["simulated_network"] = engine.sim_summary();
   return s;
 }

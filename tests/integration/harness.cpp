@@ -126,6 +126,7 @@ void expect_matches_local_run(const nlohmann::json& summary, const Scenario& sce
   EXPECT_EQ(summary["ticks"].get<std::uint64_t>(), local.ticks) << what;
   EXPECT_DOUBLE_EQ(summary["max_distortion"].get<double>(), local.metrics->max_distortion()) << what;
   EXPECT_DOUBLE_EQ(summary["cf_travel_m"].get<double>(), local.metrics->cf_travel_m()) << what;
+  EXPECT_EQ(summary["state_digest"].get<std::string>(), local.state_digest) << what << ": not the same states bit for bit";
 }
 
 }  // namespace herd::test

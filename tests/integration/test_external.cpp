@@ -74,6 +74,8 @@ TEST(External, PrintedCommandJoinsAndTheTrajectoryIsTheAllHerdOne) {
   const std::string trajectory = read_file(all + "/trajectory.csv");
   ASSERT_GT(trajectory.size(), 1000u);
   EXPECT_TRUE(trajectory == read_file(dir + "/trajectory.csv")) << "the external sheep changed the trajectory";
+  EXPECT_EQ(read_json(all + "/summary.json")["state_digest"], read_json(dir + "/summary.json")["state_digest"])
+      << "the external sheep changed the states";
 }
 
 TEST(External, AnAgentThatNeverComesIsAStartupTimeoutNamingIt) {

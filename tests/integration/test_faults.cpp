@@ -93,6 +93,8 @@ TEST(Faults, LockstepUnderTheSameFaultPlanGivesTheSameTrajectory) {
   const std::string ta = read_file(a + "/run/trajectory.csv");
   ASSERT_GT(ta.size(), 1000u);
   EXPECT_TRUE(ta == read_file(b + "/run/trajectory.csv")) << "same plan, different trajectories";
+  EXPECT_EQ(read_json(a + "/run/summary.json")["state_digest"], read_json(b + "/run/summary.json")["state_digest"])
+      << "same plan, different states";
   EXPECT_GT(read_json(a + "/run/summary.json")["commands_missed"].get<int>(), 0);
 }
 

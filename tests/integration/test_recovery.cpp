@@ -98,6 +98,8 @@ TEST_P(WorldKilled, ResumedRunWritesTheUninterruptedTrajectory) {
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(read_file(run_dir + "/trajectory.csv") == ref) << "the resumed trajectory.csv differs from the "
                                                                 "uninterrupted run's";
+  EXPECT_EQ(read_json(run_dir + "/summary.json")["state_digest"], read_json(dir + "/reference/summary.json")["state_digest"])
+      << "the resumed run went through other states than the uninterrupted one";
   const auto s = read_json(run_dir + "/summary.json");
   EXPECT_TRUE(s.value("reached_goal", false)) << s.dump(2);
   EXPECT_EQ(s.value("resumes", 0), 1);
@@ -147,6 +149,8 @@ TEST_P(WorldCrashInPlan, TheRunGoesOnWithTheSameTrajectory) {
       << r.output;
   EXPECT_GE(wall_s, c.restart_after);  // the world was down that long
   EXPECT_TRUE(read_file(dir + "/run/trajectory.csv") == ref) << "the trajectory changed with the world's crash";
+  EXPECT_EQ(read_json(dir + "/run/summary.json")["state_digest"], read_json(dir + "/reference/summary.json")["state_digest"])
+      << "the states changed with the world's crash";
   const auto s = read_json(dir + "/run/summary.json");
   EXPECT_TRUE(s.value("reached_goal", false));
   EXPECT_EQ(s.value("resumes", 0), 1);

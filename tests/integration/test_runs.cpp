@@ -68,6 +68,7 @@ TEST(Runs, LockstepIsDeterministicAndMatchesTheLocalReference) {
   const std::string ta = read_file(a + "/trajectory.csv");
   ASSERT_GT(ta.size(), 1000u);
   EXPECT_TRUE(ta == read_file(b + "/trajectory.csv")) << "trajectory.csv differs between two lockstep runs";
+  EXPECT_EQ(sa["state_digest"], sb["state_digest"]) << "two lockstep runs went through different states";
 
   expect_matches_local_run(sa, load_scenario(source("scenarios/corridor.yaml")));
 }

@@ -88,6 +88,7 @@ TEST(Strategies, RoutedLockstepIsDeterministicAndMatchesTheLocalReference) {
   const std::string ta = read_file(a + "/trajectory.csv");
   ASSERT_GT(ta.size(), 1000u);
   EXPECT_TRUE(ta == read_file(b + "/trajectory.csv")) << "trajectory.csv differs between two routed lockstep runs";
+  EXPECT_EQ(read_json(a + "/summary.json")["state_digest"], read_json(b + "/summary.json")["state_digest"]);
   expect_clean_goal(sa);
 
   ScenarioDef def = load_scenario_file(source("scenarios/corridor.yaml"));

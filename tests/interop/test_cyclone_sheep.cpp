@@ -27,6 +27,7 @@ TEST(CycloneSheep, Sheep4OnCycloneDdsReachesTheGoalLikeAllHerd) {
   EXPECT_NEAR(t, t0, 0.005 * t0);
   // The same law in C, the same doubles: the all-herd trajectory byte for byte.
   EXPECT_EQ(read_file(r.dir + "/trajectory.csv"), read_file(all_herd + "/trajectory.csv"));
+  EXPECT_EQ(read_json(r.dir + "/summary.json")["state_digest"], read_json(all_herd + "/summary.json")["state_digest"]);
   EXPECT_EQ(answered_ticks(r.dir, "sheep-4"), ext.at("ticks").get<int>() + 1);
   EXPECT_NE(r.agent_log.find("the world ended the run: goal reached"), std::string::npos) << r.agent_log;
 }

@@ -29,16 +29,18 @@ struct ExternalRun {
   std::string run_id;
 };
 
-ExternalRun start_run(const std::string& name, int domain, const std::vector<std::string>& extra = {}) {
+ExternalRun start_run(const std::string& name, int domain, const std::vector<std::string>& extra = {},
+                      const std::string& agent = "sheep-4",
+                      const std::string& scenario = source("scenarios/open_field.yaml")) {
   ExternalRun r;
   r.dir = fresh_dir(name);
-  std::vector<std::string> argv{bin("herd"), "run", source("scenarios/open_field.yaml"), "--out", r.dir, "--domain",
-                                std::to_string(domain), "--no-plot", "--external", "sheep-4"};
+  std::vector<std::string> argv{bin("herd"), "run", scenario, "--out", r.dir, "--domain",
+                                std::to_string(domain), "--no-plot", "--external", agent};
   argv.insert(argv.end(), extra.begin(), extra.end());
   // An earlier run's log would show an earlier run's command (and run id).
   std::filesystem::remove(r.dir + ".log");
   r.pid = spawn(argv, r.dir + ".log");
-  const std::string prefix = "external sheep-4: ";
+  const std::string prefix = "external " + agent + ": ";
   if (!wait_for_text(r.dir + ".log", prefix, 60)) return r;
   std::ifstream in(r.dir + ".log");
   for (std::string line; std::getline(in, line);)
@@ -159,6 +161,79 @@ TEST(Protocol, ACommandWithAWrongTickIsNotAppliedAndTheRunGoesOn) {
   EXPECT_NE(read_file(r.dir + "/events.log").find("sheep-4 tagged a command with tick 1050 at tick 50"),
             std::string::npos)
       << read_file(r.dir + "/events.log");
+}
+
+/// open_field cut to `max_time` simulated seconds, written beside the run directories.
+std::string open_field_until(double max_time, const std::string& name) {
+  std::string text = read_file(source("scenarios/open_field.yaml"));
+  const std::string key = "max_time: 300";
+  const auto at = text.find(key);
+  if (at == std::string::npos) return {};
+  text.replace(at, key.size(), "max_time: " + std::to_string(max_time));
+  const std::string path = fresh_dir(name) + ".yaml";
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::size_t count_of(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+// The world judges the outcome: a sheepdog that stands still and claims DONE from its first
+// command does not end the run; every claim is refused and counted, events.log says so once,
+// and the run ends at max_time as not reached (exit 1).
+TEST(Protocol, ASheepdogThatClaimsTheGoalFromTheStartIsRefused) {
+  const std::string scenario = open_field_until(5, "protocol_liar_scenario");
+  ASSERT_FALSE(scenario.empty()) << "open_field.yaml has no 'max_time: 300' to cut";
+  const ExternalRun r = start_run("protocol_liar", 184, {}, "sheepdog", scenario);
+  ASSERT_FALSE(r.run_id.empty()) << read_file(r.dir + ".log");
+  const pid_t bad = rogue(r, 184, "liar", 0);
+  EXPECT_EQ(wait_for(r.pid, 240), 1) << read_file(r.dir + ".log");
+  EXPECT_EQ(wait_for(bad, 30), 0) << read_file(r.dir + ".rogue.log");
+  const auto s = read_json(r.dir + "/summary.json");
+  EXPECT_FALSE(s["reached_goal"].get<bool>()) << s.dump(2);
+  EXPECT_EQ(s["end_reason"].get<std::string>(), "max_time reached");
+  EXPECT_EQ(s["exit_code"].get<int>(), 1);
+  // One claim a tick answered in time, of ticks 0 .. 499 (tick 500 is max_time's row).
+  const auto& dog = s["agents"]["sheepdog"];
+  EXPECT_EQ(dog["claims_refused"].get<int>(), 500 - dog["commands_missed"].get<int>()) << dog.dump(2);
+  EXPECT_GT(dog["claims_refused"].get<int>(), 400) << dog.dump(2);
+  const std::string events = read_file(r.dir + "/events.log");
+  EXPECT_EQ(count_of(events, "refused the sheepdog's claim that the goal is reached at tick 0: c_F is "), 1u)
+      << events;
+  EXPECT_EQ(count_of(events, "refused the sheepdog's claim"), 1u) << events;
+}
+
+// A phase the world does not know is rejected, never mapped to another phase: the command is
+// counted and logged, the previous guidance and velocity stay, and the run goes on to the goal.
+TEST(Protocol, AnUnknownPhaseIsRejectedAndTheRunGoesOn) {
+  const ExternalRun r = start_run("protocol_phase", 185, {}, "sheepdog");
+  ASSERT_FALSE(r.run_id.empty()) << read_file(r.dir + ".log");
+  const pid_t bad = rogue(r, 185, "phase", 0);
+  EXPECT_EQ(wait_for(r.pid, 240), 0) << read_file(r.dir + ".log");
+  EXPECT_EQ(wait_for(bad, 30), 0) << read_file(r.dir + ".rogue.log");
+  const auto s = read_json(r.dir + "/summary.json");
+  EXPECT_TRUE(s["reached_goal"].get<bool>());
+  EXPECT_EQ(s["agents"]["sheepdog"]["commands_rejected"].get<int>(), 5) << s.dump(2);
+  EXPECT_EQ(s["end_reason"].get<std::string>(), "goal reached");
+  EXPECT_EQ(count_of(read_file(r.dir + "/events.log"),
+                     "rejected a command with a phase the world does not know (7) from sheepdog"), 5u);
+}
+
+// A waypoint index the scenario does not have is rejected the same way.
+TEST(Protocol, AnOutOfRangeWaypointIsRejectedAndTheRunGoesOn) {
+  const ExternalRun r = start_run("protocol_waypoint", 186, {}, "sheepdog");
+  ASSERT_FALSE(r.run_id.empty()) << read_file(r.dir + ".log");
+  const pid_t bad = rogue(r, 186, "waypoint", 0);
+  EXPECT_EQ(wait_for(r.pid, 240), 0) << read_file(r.dir + ".log");
+  EXPECT_EQ(wait_for(bad, 30), 0) << read_file(r.dir + ".rogue.log");
+  const auto s = read_json(r.dir + "/summary.json");
+  EXPECT_TRUE(s["reached_goal"].get<bool>());
+  EXPECT_EQ(s["agents"]["sheepdog"]["commands_rejected"].get<int>(), 3) << s.dump(2);
+  EXPECT_NE(read_file(r.dir + "/events.log").find("rejected a command with a waypoint the scenario does not have (99"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 namespace herd::test {
 namespace {
 
@@ -42,6 +44,7 @@ class PythonAgents : public ::testing::Test {
     const double t0 = base.at("sim_time_s").get<double>(), t = ext.at("sim_time_s").get<double>();
     EXPECT_NEAR(t, t0, 0.005 * t0);
     EXPECT_EQ(read_file(r.dir + "/trajectory.csv"), read_file(all_herd_ + "/trajectory.csv"));
+    EXPECT_EQ(ext.at("state_digest"), base.at("state_digest")) << "the Python law's states differ in their last bits";
     // Every tick answered by the Python agent, its round trips measured by the world.
     EXPECT_EQ(answered_ticks(r.dir, name), ext.at("ticks").get<int>() + 1);
   }
@@ -69,6 +72,29 @@ TEST(PythonLaw, ALawThatRaisesEndsTheAgentWithExit3AndATraceback) {
   EXPECT_NE(r.agent_log.find("the law failed at tick 30"), std::string::npos) << r.agent_log;
   // The numpy answers before it were commands like any other; none came after.
   EXPECT_EQ(answered_ticks(r.dir, "sheep-2"), 30) << r.herd.output;
+}
+
+// The world judges the outcome: a Python sheepdog that stands still and returns DONE from its
+// first tick does not reach the goal; the run goes on to max_time, exit 1, every claim refused.
+TEST(PythonSheepdog, AClaimOfTheGoalTheWorldDoesNotConfirmIsRefused) {
+  SKIP_WITHOUT_MODULE();
+  std::string text = read_file(kScenario);
+  const auto at = text.find("max_time: 300");
+  ASSERT_NE(at, std::string::npos) << "open_field.yaml has no 'max_time: 300' to cut";
+  text.replace(at, 13, "max_time: 5");
+  const std::string scenario = fresh_dir("python-liar") + ".yaml";
+  std::ofstream(scenario) << text;
+  const ExternalRun r = run_external(scenario, "sheepdog", 187, python("tests/python/lying_sheepdog.py"),
+                                     fresh_dir("python-liar"), python_path());
+  ASSERT_FALSE(r.command.empty()) << r.herd.output;
+  EXPECT_EQ(r.herd.exit_code, 1) << r.herd.output << "\nagent:\n" << r.agent_log;
+  EXPECT_EQ(r.agent_exit, 0) << r.agent_log;
+  const auto s = read_json(r.dir + "/summary.json");
+  EXPECT_FALSE(s.at("reached_goal").get<bool>()) << s.dump(2);
+  EXPECT_EQ(s.at("end_reason").get<std::string>(), "max_time reached");
+  EXPECT_GT(s.at("agents").at("sheepdog").at("claims_refused").get<int>(), 400) << s.at("agents").dump(2);
+  EXPECT_NE(read_file(r.dir + "/events.log").find("refused the sheepdog's claim that the goal is reached at tick 0"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -161,7 +161,11 @@ TEST(CheckpointError, OneMessageNamingFileFieldAndProblem) {
     return problem_of(j.dump(), 5);
   };
   EXPECT_NE(edited([](auto& j) { j["format"] = "x"; }).find("format: must be \"herd world checkpoint\""), std::string::npos);
-  EXPECT_NE(edited([](auto& j) { j["version"] = 9; }).find("version: version 9 is not this herd's (1)"), std::string::npos);
+  EXPECT_NE(edited([](auto& j) { j["version"] = 9; }).find("version: version 9 is not this herd's (2)"), std::string::npos);
+  EXPECT_NE(edited([](auto& j) { j["state_digest"] = "12"; }).find("state_digest: must be 16 lower-case hex digits"),
+            std::string::npos);
+  EXPECT_NE(edited([](auto& j) { j["agents"][0].erase("claims_refused"); }).find("agents[0].claims_refused: missing"),
+            std::string::npos);
   EXPECT_NE(edited([](auto& j) { j["metrics"].erase("samples"); }).find("metrics.samples: missing"), std::string::npos);
   EXPECT_NE(edited([](auto& j) { j["tick"] = -3; }).find("tick: must be a whole number >= 0"), std::string::npos);
   EXPECT_NE(edited([](auto& j) { j["sheepdog"]["phase"] = "herding"; }).find("sheepdog.phase: unknown phase 'herding'"),

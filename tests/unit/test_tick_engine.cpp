@@ -8,6 +8,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <utility>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -73,17 +75,104 @@ TEST(TickEngine, MaxTimeEndsWithOneMoreRowThatIsNotIntegrated) {
   EXPECT_EQ(lines(read(dir / "trajectory.csv")), 1u + 6u);  // header, ticks 0..4, and tick 5
 }
 
-TEST(TickEngine, GoalEndsTheTickBeforeItsStep) {
+/// Moves the formation so that its c_F sits `off` metres east of the goal (the sheepdog stays).
+void formation_at_goal(TickEngine& engine, const Scenario& s, double off) {
+  std::vector<Vec2> at = engine.world().positions();
+  const Vec2 shift = s.def.goal + Vec2(off, 0.0) - engine.world().c_F();
+  for (std::size_t id = 1; id < at.size(); ++id) at[id] += shift;
+  engine.world().restore(0, at, std::vector<Vec2>(at.size(), Vec2::Zero()));
+}
+
+TEST(TickEngine, TheWorldsGoalTestEndsTheTickBeforeItsStepWhateverTheSheepdogSays) {
   const Scenario s = short_run(10);
   TickEngine engine(s, nullptr);
+  formation_at_goal(engine, s, 0.5 * s.def.control.tol_waypoint);
   ASSERT_FALSE(engine.begin_tick());
-  engine.command(kSheepdogId, Vec2(1.0, 0.0));
-  engine.guidance(Phase::Done, 1);
+  engine.guidance(Phase::Pushing, 1);  // no claim at all
   const auto end = engine.close_tick();
   ASSERT_TRUE(end);
   EXPECT_EQ(*end, RunEnd::GoalReached);
   EXPECT_EQ(exit_code(*end), 0);
   EXPECT_EQ(engine.world().tick(), 0u);
+  EXPECT_EQ(engine.claims_refused(kSheepdogId), 0u);
+}
+
+TEST(TickEngine, ADoneTheWorldDoesNotConfirmIsRefusedCountedLoggedOnceAndTheRunGoesOn) {
+  const Scenario s = short_run(10);
+  const fs::path dir = fresh_dir("refused");
+  {
+    RunRecorder recorder(dir.string(), s);
+    TickEngine engine(s, &recorder);
+    formation_at_goal(engine, s, 1.5 * s.def.control.tol_waypoint);  // near, not within
+    for (int k = 0; k < 3; ++k) {
+      ASSERT_FALSE(engine.begin_tick());
+      engine.guidance(Phase::Done, 1);
+      ASSERT_FALSE(engine.close_tick()) << "tick " << k;
+      engine.advance();
+    }
+    ASSERT_FALSE(engine.begin_tick());
+    ASSERT_FALSE(engine.close_tick());  // no command this tick: no claim
+    EXPECT_EQ(engine.claims_refused(kSheepdogId), 3u);
+    EXPECT_EQ(engine.claims_refused(1), 0u);
+    recorder.close();
+  }
+  const std::string events = read(dir / "events.log");
+  char want[160];
+  std::snprintf(want, sizeof want, "refused the sheepdog's claim that the goal is reached at tick 0: c_F is %.3f m",
+                1.5 * s.def.control.tol_waypoint);
+  EXPECT_NE(events.find(want), std::string::npos) << events;
+  EXPECT_EQ(events.find("refused", events.find("refused") + 1), std::string::npos) << events;
+}
+
+TEST(TickEngine, GivingUpCannotFakeTheGoalAndTheGoalBeatsGivingUp) {
+  const Scenario s = short_run(10);
+  TickEngine far(s, nullptr);
+  far.guidance(Phase::Stalled, 1);
+  EXPECT_EQ(far.close_tick(), std::optional<RunEnd>(RunEnd::Stalled));
+  TickEngine near(s, nullptr);
+  formation_at_goal(near, s, 0.0);
+  near.guidance(Phase::Blocked, 1);
+  EXPECT_EQ(near.close_tick(), std::optional<RunEnd>(RunEnd::GoalReached));
+}
+
+TEST(TickEngine, WaypointsOfTheScenarioAreValidOthersAreNot) {
+  const Scenario s = short_run(10);
+  TickEngine engine(s, nullptr);
+  const std::size_t n = std::max<std::size_t>(s.plan.waypoints.size(), 2);
+  EXPECT_EQ(engine.waypoint_count(), n);
+  EXPECT_TRUE(engine.valid_waypoint(0));
+  EXPECT_TRUE(engine.valid_waypoint(n - 1));
+  EXPECT_FALSE(engine.valid_waypoint(n));
+}
+
+/// The digest and trajectory.csv of 20 ticks with the sheepdog commanded `v`.
+std::pair<std::string, std::string> twenty_ticks(const Scenario& s, const Vec2& v, const std::string& name) {
+  const fs::path dir = fresh_dir(name);
+  std::string digest;
+  {
+    RunRecorder recorder(dir.string(), s);
+    TickEngine engine(s, &recorder);
+    for (int k = 0; k < 20; ++k) {
+      EXPECT_FALSE(engine.begin_tick());
+      engine.command(kSheepdogId, v);
+      EXPECT_FALSE(engine.close_tick());
+      engine.advance();
+    }
+    digest = engine.state_digest().hex();
+    recorder.close();
+  }
+  return {digest, read(dir / "trajectory.csv")};
+}
+
+// Six decimals in trajectory.csv hide a difference in the last bits; the digest does not.
+TEST(TickEngine, TheStateDigestSeesWhatTheTrajectoryRoundsAway) {
+  const Scenario s = short_run(10);
+  const auto a = twenty_ticks(s, Vec2(0.3, 0.2), "digest-a"), again = twenty_ticks(s, Vec2(0.3, 0.2), "digest-b");
+  const auto nudged = twenty_ticks(s, Vec2(0.3 + 1e-12, 0.2), "digest-c");
+  EXPECT_EQ(a.first.size(), 16u);
+  EXPECT_EQ(a.first, again.first);
+  EXPECT_EQ(a.second, nudged.second);  // the same file ...
+  EXPECT_NE(a.first, nudged.first);    // ... not the same states
 }
 
 TEST(TickEngine, StallEndsTheRun) {

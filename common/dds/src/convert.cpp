@@ -56,10 +56,15 @@ SheepObservation sheep_observation(const msg::Observation& in) {
 
 msg::Phase to_msg(herd::Phase p) { return static_cast<msg::Phase>(static_cast<int>(p)); }
 
-// A phase this herd does not know is a sheepdog that cannot go on.
-herd::Phase from_msg(msg::Phase p) {
+std::optional<herd::Phase> phase_from_msg(msg::Phase p) {
   const int k = static_cast<int>(p);
-  return k >= 0 && k <= static_cast<int>(herd::Phase::Blocked) ? static_cast<herd::Phase>(k) : herd::Phase::Stalled;
+  if (k < 0 || k > static_cast<int>(herd::Phase::Blocked)) return std::nullopt;
+  return static_cast<herd::Phase>(k);
+}
+
+herd::Phase from_msg(msg::Phase p) {
+  if (const auto phase = phase_from_msg(p)) return *phase;
+  throw std::invalid_argument("a phase this herd does not know (" + std::to_string(static_cast<int>(p)) + ")");
 }
 
 const char* to_string(msg::FaultKind k) {

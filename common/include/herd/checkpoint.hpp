@@ -19,7 +19,7 @@
 namespace herd {
 
 struct Checkpoint {
-  static constexpr int kVersion = 1;
+  static constexpr int kVersion = 2;  // 2: claims_refused and state_digest
   std::string scenario;                   ///< the scenario's name
   std::uint64_t scenario_hash = 0;        ///< of its text: a checkpoint of another scenario is refused
   std::string run_id;
@@ -30,6 +30,8 @@ struct Checkpoint {
   std::vector<Vec2> velocities;           ///< the command each body moves with (held on a miss)
   Phase phase = Phase::Positioning;       ///< the sheepdog's, as the world last heard it
   std::size_t waypoint = 1;
+  std::vector<std::uint64_t> claims_refused;  ///< by agent id: DONE claims the world refused
+  std::uint64_t state_digest = 0;         ///< of rows 0..tick-1 (herd/state_digest.hpp)
   RunMetrics::State metrics;
   LedgerState ledger;                     ///< the world's command ledger
   std::vector<bool> in_contact;           ///< by agent id: its step was refused at the last tick

@@ -10,6 +10,7 @@
 
 #include <functional>
 #include <optional>
+#include <string>
 
 namespace herd {
 
@@ -20,6 +21,7 @@ struct LocalRunResult {
   double sim_time_s = 0.0;
   std::uint64_t ticks = 0;
   std::optional<RunMetrics> metrics;  ///< what the run measured, to its last tick
+  std::string state_digest;           ///< summary.json's state_digest
 };
 
 /// Called after every tick with the world, the sheepdog's last step and the metrics so far.

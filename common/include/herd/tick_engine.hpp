@@ -8,6 +8,7 @@
 #include "herd/scenario.hpp"
 #include "herd/sim_network.hpp"
 #include "herd/sheepdog_controller.hpp"
+#include "herd/state_digest.hpp"
 #include "herd/world_model.hpp"
 
 #include <nlohmann/json.hpp>
@@ -52,8 +53,20 @@ class TickEngine {
   /// change goes into events.log.
   void guidance(Phase phase, std::size_t waypoint);
   /// Every command of the tick is in: writes the row of the state the tick starts from and says
-  /// whether the guidance ends the run here (the goal or a stall); that tick is not integrated.
+  /// whether the run ends here; that tick is not integrated. The world judges: the goal is reached
+  /// when its own c_F passes the goal test, whatever the sheepdog says; a DONE it does not confirm
+  /// is refused (counted, and written to events.log the first time) and the run goes on; a
+  /// sheepdog that gives up (STALLED, BLOCKED) ends the run as not reached.
   std::optional<RunEnd> close_tick();
+  /// The goal test on the world's own state: ||c_F - goal|| < tol_waypoint.
+  bool goal_test() const;
+  /// Whether a sheepdog's waypoint index is one of the scenario's (0 .. waypoint_count() - 1).
+  bool valid_waypoint(std::size_t waypoint) const { return waypoint < waypoint_count_; }
+  std::size_t waypoint_count() const { return waypoint_count_; }
+  /// DONE claims of agent `id` the world's goal test did not confirm.
+  std::uint64_t claims_refused(int id) const { return claims_refused_.at(static_cast<std::size_t>(id)); }
+  /// Every row's full-precision state so far (summary.json's state_digest).
+  const StateDigest& state_digest() const { return digest_; }
   /// The Euler step from the state the tick started from; contacts into events.log and metrics.
   const StepOutcome& advance();
 
@@ -75,6 +88,9 @@ class TickEngine {
   /// After a checkpoint: the guidance and which agents were in contact (world and metrics are
   /// restored through their own accessors).
   void restore(Phase phase, std::size_t waypoint, const std::vector<bool>& in_contact);
+  /// After a checkpoint: the refused claims and the digest of the rows before it.
+  void restore_judgement(const std::vector<std::uint64_t>& claims_refused, std::uint64_t digest);
+  const std::vector<std::uint64_t>& claims_refused() const { return claims_refused_; }
 
   WorldModel& world() { return world_; }
   const WorldModel& world() const { return world_; }
@@ -87,6 +103,8 @@ class TickEngine {
 
  private:
   void event(const std::string& text);
+  void record_row();
+  void refuse_claim();
   void record_ages(int id);
   struct Sim;
 
@@ -98,6 +116,10 @@ class TickEngine {
   Phase phase_ = Phase::Positioning;
   std::size_t waypoint_ = 1;
   std::vector<bool> in_contact_;
+  std::size_t waypoint_count_;
+  bool claimed_ = false;                     // a DONE arrived with this tick's guidance
+  std::vector<std::uint64_t> claims_refused_;  // by agent id
+  StateDigest digest_;
   StepOutcome last_step_;
   std::shared_ptr<Sim> sim_;  // null: the links are the process boundary itself
 };

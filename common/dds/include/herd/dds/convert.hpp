@@ -7,6 +7,8 @@
 
 #include "herd.h"
 
+#include <optional>
+
 namespace herd::dds {
 
 msg::Vec2 to_msg(const Vec2& v);
@@ -21,6 +23,10 @@ SheepObservation sheep_observation(const msg::Observation& in);
 
 /// The sheepdog's phase on the wire and in the core library (the same order).
 msg::Phase to_msg(herd::Phase p);
+/// A phase the world does not know: nullopt (a command that carries one is rejected).
+std::optional<herd::Phase> phase_from_msg(msg::Phase p);
+/// As phase_from_msg, for a phase that comes from the world; throws std::invalid_argument for
+/// one this herd does not know.
 herd::Phase from_msg(msg::Phase p);
 
 /// "crash", "restart", "partition", "heal": the words of fault plans, events.log and summary.json.
