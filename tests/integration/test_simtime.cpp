@@ -92,6 +92,8 @@ TEST(SimulatedTime, DelayZeroLossZeroIsTheRunWithoutAPlan) {
   const std::string zero = run_into(dir, "zero", scenario, plan, 162);
   ASSERT_GT(plain.size(), 10000u);
   EXPECT_TRUE(plain == zero) << "delay 0 and loss 0 in simulated time changed the trajectory";
+  EXPECT_EQ(read_json(dir + "/plain/summary.json")["state_digest"], read_json(dir + "/zero/summary.json")["state_digest"])
+      << "delay 0 and loss 0 in simulated time changed the states";
 }
 
 // Wire-level loss under reliable: nothing is lost for good, the world waits for the repair, and a
