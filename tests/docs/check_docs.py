@@ -12,7 +12,8 @@
   read;
 - every option of the scripts and tools (TOOLS below: their argument parsers, or --help) appears
   in the section of its page, and every option in an `option` table of that section is the tool's;
-- every image under docs/img is linked from a page, and every page of docs/ from docs/README.md.
+- every image under docs/img is linked from a page, and every page of docs/ from docs/README.md;
+- the in-process commands of docs/README.md's path still print what the page quotes.
 The keys of summary.json against docs/outputs.md are checked by check_summary_keys.py, which
 runs herd.
 """
@@ -265,6 +266,45 @@ def check_index(root, problems):
             problems.append(f"docs/README.md: does not link {page.name} (every page is in its index)")
 
 
+def normalised(text):
+    return re.sub(r"\s+", " ", text.replace("`", ""))
+
+
+def tutorial_steps(root, tmp):
+    """(argv, phrases): commands of docs/README.md's path, run in `tmp`, and what the page quotes
+    of their output. The fault plan is the page's own yaml block."""
+    page = (root / "docs/README.md").read_text()
+    block = re.search(r"```yaml\n(.*?)```", page, re.S).group(1)
+    (tmp / "delay.yaml").write_text("\n".join(line[3:] for line in block.splitlines()) + "\n")
+    open_field = str((root / "scenarios/open_field.yaml").resolve())
+    return [
+        (["generate", "--sheep", "9", "--out", "my9.yaml"], ["wrote my9.yaml (check it with: herd check my9.yaml)"]),
+        (["check", "my9.yaml"], ["scenario 'gen_grid_coleader_9' is valid",
+                                 "3-coleader, 9 sheep, 15 edges (2N-3 = 15), minimally persistent",
+                                 "R_F 1.4142 m", "eps 1.50 m"]),
+        (["run", "my9.yaml", "--in-process", "--no-plot", "--out", "r9"],
+         ["== gen_grid_coleader_9: goal reached ==", "30.50 s"]),
+        (["run", open_field, "--in-process", "--no-plot", "--out", "of"],
+         ["== open_field: goal reached ==", "simulated time 58.13 s"]),
+        (["run", open_field, "--faults", "delay.yaml", "--in-process", "--no-plot", "--out", "delay"],
+         ["71.92 s", "distortion max 0.4064", "contacts 137"]),
+    ]
+
+
+def check_tutorial(root, herd, problems):
+    import tempfile
+    page = normalised((root / "docs/README.md").read_text())
+    with tempfile.TemporaryDirectory() as tmp:
+        for argv, phrases in tutorial_steps(root, pathlib.Path(tmp)):
+            res = subprocess.run([str(pathlib.Path(herd).resolve())] + argv, cwd=tmp, capture_output=True, text=True, timeout=60)
+            out = normalised(res.stdout + res.stderr)
+            for phrase in phrases:
+                if phrase not in page:
+                    problems.append(f"docs/README.md: the test expects the page to quote '{phrase}'")
+                elif phrase not in out:
+                    problems.append(f"docs/README.md: quotes '{phrase}', which `herd {' '.join(argv)}` no longer prints")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--root", required=True)
@@ -278,6 +318,7 @@ def main():
     binaries = {"herd": a.herd, "world": a.world, "sheep": a.sheep, "sheepdog": a.sheepdog}
     if all(binaries.values()):
         check_cli(root, binaries, problems)
+        check_tutorial(root, a.herd, problems)
     else:
         print("note: built without the DDS binaries: docs/cli.md is not checked")
     check_links(root, problems)
