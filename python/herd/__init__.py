@@ -46,6 +46,7 @@ def argument_parser(description, sheep=True):
     p.add_argument("--log-level", default="info", help="trace, debug, info, warn, error, critical, off")
     p.add_argument("--qos", default="", help="QoS set of the per-tick topics: reliable or best_effort")
     p.add_argument("--transport", default="", help="udp or shm (default $HERD_TRANSPORT, else udp)")
+    p.add_argument("--udp", action="store_true", help="the same as --transport udp")
     p.add_argument("--keys", default="", help="keystore directory of `herd keys` (DDS Security)")
     p.add_argument("--faults", default="", help="fault plan file")
     p.add_argument("--discovery", default="", help="simple or static")
@@ -58,7 +59,7 @@ def argument_parser(description, sheep=True):
 def join_from(args, agent_id=None):
     """herd.join with the options of argument_parser()."""
     return join(args.id if agent_id is None else agent_id, domain=args.domain, run_id=args.run_id,
-                wait=args.wait, qos=args.qos, transport=args.transport, keys=args.keys,
+                wait=args.wait, qos=args.qos, transport="udp" if args.udp else args.transport, keys=args.keys,
                 faults=args.faults, discovery=args.discovery, static_endpoints=args.static_endpoints,
                 hub=args.hub, log_level=args.log_level)
 

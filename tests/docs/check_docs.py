@@ -13,7 +13,9 @@
 - every option of the scripts and tools (TOOLS below: their argument parsers, or --help) appears
   in the section of its page, and every option in an `option` table of that section is the tool's;
 - every image under docs/img is linked from a page, and every page of docs/ from docs/README.md;
-- the in-process commands of docs/README.md's path still print what the page quotes.
+- the in-process commands of docs/README.md's path still print what the page quotes;
+- the Python agents' parser (python/herd/__init__.py) takes every flag of herd-sheep, as
+  docs/python.md says, so that the start line herd run prints works with a Python sheep.
 The keys of summary.json against docs/outputs.md are checked by check_summary_keys.py, which
 runs herd.
 """
@@ -305,6 +307,14 @@ def check_tutorial(root, herd, problems):
                     problems.append(f"docs/README.md: quotes '{phrase}', which `herd {' '.join(argv)}` no longer prints")
 
 
+def check_python_flags(root, sheep, problems):
+    text = (root / "python/herd/__init__.py").read_text()
+    python = set(re.findall(r'add_argument\(\s*"(' + OPTION + ')"', text)) | {"--help"}
+    for opt in sorted(help_options([sheep, "--help"]) - python):
+        problems.append(f"python/herd/__init__.py: argument_parser lacks {opt}, which herd-sheep takes "
+                        "(docs/python.md: the Python sheep takes herd-sheep's flags)")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--root", required=True)
@@ -319,6 +329,7 @@ def main():
     if all(binaries.values()):
         check_cli(root, binaries, problems)
         check_tutorial(root, a.herd, problems)
+        check_python_flags(root, a.sheep, problems)
     else:
         print("note: built without the DDS binaries: docs/cli.md is not checked")
     check_links(root, problems)
