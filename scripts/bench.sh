@@ -13,7 +13,7 @@
 # strategy on the shipped scenarios and on generated hard maps, in-process).
 # `bench.sh --sdk` runs only the SDK benchmark (bench/sdk.sh: open_field with sheep 4 as the C++
 # SDK example against the all-herd run; bench.sh's default run includes it).
-# Exit status: 0 when every target is met, 1 otherwise (or when a step failed).
+# Exit status: 0 when every target is met, 1 otherwise (or when a step failed); 2 an unknown option.
 #
 # Environment: BUILD_DIR (default build), BENCH_TARGETS (the five binaries; "all": everything),
 # PINGPONG_DOMAIN (150), RUN_DOMAIN (151),
@@ -22,6 +22,12 @@ set -euo pipefail
 if [ "${1:-}" = --scale ]; then shift; exec "$(dirname "${BASH_SOURCE[0]}")/../bench/scale.sh" "$@"; fi
 if [ "${1:-}" = --strategies ]; then shift; exec "$(dirname "${BASH_SOURCE[0]}")/../bench/strategies.sh" "$@"; fi
 if [ "${1:-}" = --sdk ]; then shift; exec "$(dirname "${BASH_SOURCE[0]}")/../bench/sdk.sh" "$@"; fi
+# Anything else would have started the whole benchmark (minutes of a busy machine) unasked.
+case "${1:-}" in
+  "") ;;
+  -h|--help) sed -n '2,/^set -euo/{/^set -euo/d;s/^# \{0,1\}//;p}' "$0"; exit 0 ;;
+  *) echo "bench.sh: unknown option '$1' (expected --scale, --strategies, --sdk or none; see --help)" >&2; exit 2 ;;
+esac
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
