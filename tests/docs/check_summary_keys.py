@@ -7,6 +7,8 @@ object is one key) and checks both ways against the key tables of docs/outputs.m
 "summary.json":
 
 - every key of either run is documented (the message names the key and the page);
+- plan.json's keys are the rows of the page's plan.json table, and `herd plan` prints the same
+  object with `strategy` besides;
 - every documented key is in one of the runs, or (a key that only some runs have: a failure, a
   fault plan, realtime, --external) its last name is spelt as a string in the sources that write
   summary.json (world/, herd/, common/src/).
@@ -111,6 +113,28 @@ def written_names(root):
     return names
 
 
+def check_plan(root, herd, run_dir, problems):
+    text = (root / PAGE).read_text()
+    start = text.index("## plan.json")
+    end = text.find("\n## ", start + 1)
+    documented = set()
+    for line in text[start:end if end > 0 else None].splitlines()[1:]:
+        m = re.match(r"\| `([^`]+)` \|", line)
+        if m:
+            documented.add(m.group(1))
+    written = set(json.loads((run_dir / "plan.json").read_text()))
+    for k in sorted(written - documented):
+        problems.append(f"{PAGE}: plan.json has the key `{k}`, which the page's plan.json table does not document")
+    for k in sorted(documented - written):
+        problems.append(f"{PAGE}: the plan.json table documents `{k}`, which plan.json does not have")
+    res = subprocess.run([herd, "plan", str(root / "scenarios/open_field.yaml")], capture_output=True, text=True,
+                         timeout=60)
+    printed = set(json.loads(res.stdout)) if res.returncode == 0 else set()
+    if printed != written | {"strategy"}:
+        problems.append(f"{PAGE}: `herd plan` should print plan.json's keys and `strategy`; it printed "
+                        f"{sorted(printed)}, plan.json has {sorted(written)}")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--root", required=True)
@@ -142,6 +166,7 @@ def main():
         if placeholder(last) or last not in names:
             problems.append(f"{PAGE}: documents the summary.json key `{p}`, which neither run wrote "
                             f"and no source in {', '.join(WRITERS)} spells")
+    check_plan(root, a.herd, out / "dds", problems)
     for p in problems:
         print(p)
     print(f"{len(problems)} problem(s); {len(seen)} keys in the runs, {len(set(patterns))} documented")
