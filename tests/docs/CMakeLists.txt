@@ -23,8 +23,8 @@ add_test(NAME function_lengths
                  ${PROJECT_SOURCE_DIR}/world ${PROJECT_SOURCE_DIR}/herd)
 set_tests_properties(function_lengths PROPERTIES LABELS docs TIMEOUT 60)
 
-# summary.json's keys from two real runs of open_field (in-process, and over DDS on domain 187)
-# against docs/outputs.md, both ways.
+# summary.json's and plan.json's keys from two real runs of open_field (in-process, and over DDS
+# on domain 187) against docs/outputs.md, both ways; herd plan against plan.json.
 if(HERD_WITH_DDS)
   add_test(NAME docs_summary_keys
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_summary_keys.py
