@@ -2,6 +2,8 @@
 # The C++ SDK end to end: herd installed into a prefix, examples/cpp configured and built
 # against it as a fresh CMake project, then open_field with the example's sheep as sheep 4 (a
 # follower) and, separately, as sheep 1 (a coleader), each through `herd run --external`.
+# Sheep 4 runs with no HERD_PROFILES at all: an agent built against the installed package finds
+# the package's QoS profiles by itself.
 # The example composes herd's own law primitives, so the lockstep arithmetic is the same: each
 # run must reach the goal with the all-herd run's trajectory byte for byte (and so its time,
 # which is also checked within 0.5 %), and latency.csv must hold the external sheep's round trips.
@@ -53,8 +55,13 @@ external_run() {
   done
   [ -n "$line" ] || { fail "sheep $id: herd run printed no command"; cat "$dir.log" >&2; kill "$run_pid"; wait "$run_pid"; return; }
   line="${line/$build\/bin\/herd-sheep/$sheep}"
+  # Sheep 4 goes without the printed HERD_PROFILES: the installed package names its profiles.
+  if [ "$id" = 4 ]; then
+    line=$(printf '%s' "$line" | sed 's/HERD_PROFILES=[^ ]* //')
+    case "$line" in *HERD_PROFILES*) fail "sheep 4: HERD_PROFILES still in the line: $line" ;; esac
+  fi
   case "$line" in *"$sheep"*) ;; *) fail "sheep $id: the printed line does not start $build/bin/herd-sheep: $line" ;; esac
-  bash -c "$line" > "$dir.sheep.log" 2>&1 &
+  (cd / && env -u HERD_PROFILES bash -c "$line") > "$dir.sheep.log" 2>&1 &
   local sheep_pid=$!
   wait "$run_pid"; local rc=$?
   wait "$sheep_pid"; local sheep_rc=$?

@@ -28,12 +28,23 @@ namespace herd::dds {
 namespace fs = std::filesystem;
 using eprosima::fastrtps::types::ReturnCode_t;
 
+namespace {
+std::string& installed_profiles() {
+  static std::string path;  // a function's static: set during other files' static initialisation
+  return path;
+}
+}  // namespace
+
+void set_installed_profiles(const std::string& path) { installed_profiles() = path; }
+
 std::string profiles_file() {
   if (const char* env = std::getenv("HERD_PROFILES"); env && *env) return env;
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (ec) return "";
-  return (exe.parent_path().parent_path() / "share" / "herd" / "herd_profiles.xml").string();
+  const std::string beside =
+      ec ? "" : (exe.parent_path().parent_path() / "share" / "herd" / "herd_profiles.xml").string();
+  if (!beside.empty() && fs::exists(beside, ec)) return beside;
+  return installed_profiles().empty() ? beside : installed_profiles();
 }
 
 std::string return_code_name(int code) {

@@ -49,3 +49,14 @@ int run_sheepdog(int argc, char** argv, SheepdogStrategyFactory factory = {},
                  const std::string& program = "herd-sheepdog");
 
 }  // namespace herd
+
+#ifdef HERD_INSTALLED_PROFILES
+namespace herd::dds {
+void set_installed_profiles(const std::string& path);
+}  // namespace herd::dds
+namespace herd::detail {
+// An agent built with find_package(herd), wherever it is installed, finds the package's QoS
+// profiles with no environment variable: the package names the file to the compiler.
+inline const bool kInstalledProfiles = (dds::set_installed_profiles(HERD_INSTALLED_PROFILES), true);
+}  // namespace herd::detail
+#endif

@@ -39,8 +39,12 @@ class DdsError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// The profiles file: $HERD_PROFILES, else <dir of this executable>/../share/herd/herd_profiles.xml.
+/// The profiles file: $HERD_PROFILES, else <dir of this executable>/../share/herd/herd_profiles.xml
+/// when it exists, else the installed package's (set_installed_profiles), else the first path.
 std::string profiles_file();
+/// The profiles file of the installed package an agent was built against: herd/agent.hpp calls
+/// it for every agent built with find_package(herd), which names the file to its compiler.
+void set_installed_profiles(const std::string& path);
 
 /// Loads the profiles file into Fast DDS once per process. Throws DdsError.
 void load_profiles();
