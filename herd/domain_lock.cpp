@@ -31,11 +31,35 @@ std::string holder(const std::string& file) {
   return pid.empty() ? "another run" : "the herd run with pid " + pid;
 }
 
+/// The lock file, opened without following a symbolic link and without blocking on a FIFO, and
+/// only when it is a regular file of its own (no second hard link elsewhere): whatever is planted
+/// where it goes is refused, never opened, truncated or written through. An existing file is opened
+/// without O_CREAT, so that a file of another user in a shared sticky directory opens too
+/// (fs.protected_regular); read-only when it is not writable (flock needs no more).
+int open_lock_file(const std::string& file) {
+  constexpr int kFlags = O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC;
+  int fd = open(file.c_str(), O_RDWR | kFlags);
+  if (fd < 0 && errno == ENOENT) fd = open(file.c_str(), O_RDWR | O_CREAT | O_EXCL | kFlags, 0644);
+  if (fd < 0 && errno == EEXIST) fd = open(file.c_str(), O_RDWR | kFlags);  // another run made it first
+  if (fd < 0 && errno == EACCES) fd = open(file.c_str(), O_RDONLY | kFlags);
+  if (fd < 0) {
+    const int err = errno;
+    throw LockDirUnsafe(file + ": cannot open" +
+                        (err == ELOOP ? " (a symbolic link where the lock file goes: refused, not followed)" : "") +
+                        ": " + std::strerror(err));
+  }
+  struct stat st {};
+  if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode) || st.st_nlink != 1) {
+    close(fd);
+    throw LockDirUnsafe(file + ": not a regular file of its own (a FIFO, a device or a second hard link): refused");
+  }
+  return fd;
+}
+
 /// The lock of `domain`, or -1 when another process holds it.
 int try_lock(int domain) {
   const std::string file = lock_file(domain);
-  const int fd = open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
-  if (fd < 0) throw DomainBusy(file + ": cannot open: " + std::strerror(errno));
+  const int fd = open_lock_file(file);
   if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
     close(fd);
     return -1;
@@ -43,9 +67,8 @@ int try_lock(int domain) {
   // Who holds it, for the message of a run that asks for the same domain.
   const std::string pid = std::to_string(getpid()) + "\n";
   if (ftruncate(fd, 0) != 0 || pwrite(fd, pid.data(), pid.size(), 0) < 0) {
-    // The lock holds without the pid; only the message would be poorer.
+    // The lock holds without the pid (a file opened read-only): only the message would be poorer.
   }
-  fchmod(fd, 0666);
   return fd;
 }
 
@@ -63,11 +86,41 @@ std::pair<int, int> domain_range() {
 }
 }  // namespace
 
+namespace {
+
+std::string default_lock_dir() {
+  const char* runtime = std::getenv("XDG_RUNTIME_DIR");
+  if (runtime && *runtime && fs::is_directory(runtime)) return std::string(runtime) + "/herd";
+  return "/tmp/herd-domains-" + std::to_string(geteuid());
+}
+
+/// Refuses a lock directory another user could plant files in: a symbolic link, not a directory,
+/// owned by someone else (but root), or writable by others without the sticky bit.
+void check_lock_dir(const std::string& dir) {
+  struct stat st {};
+  if (lstat(dir.c_str(), &st) != 0)
+    throw LockDirUnsafe("lock directory " + dir + ": " + std::strerror(errno));
+  if (S_ISLNK(st.st_mode)) throw LockDirUnsafe("lock directory " + dir + " is a symbolic link: refused");
+  if (!S_ISDIR(st.st_mode)) throw LockDirUnsafe("lock directory " + dir + " is not a directory");
+  if (st.st_uid != geteuid() && st.st_uid != 0)
+    throw LockDirUnsafe("lock directory " + dir + " belongs to uid " + std::to_string(st.st_uid) +
+                        ", not to this user (uid " + std::to_string(geteuid()) + "): refused");
+  if ((st.st_mode & (S_IWGRP | S_IWOTH)) && !(st.st_mode & S_ISVTX))
+    throw LockDirUnsafe("lock directory " + dir + " is writable by others and not sticky: refused");
+}
+
+}  // namespace
+
 std::string lock_dir() {
   const char* env = std::getenv("HERD_LOCK_DIR");
-  const std::string dir = env && *env ? env : "/tmp/herd-domains";
-  std::error_code ec;
-  if (fs::create_directories(dir, ec)) chmod(dir.c_str(), 01777);
+  const std::string dir = env && *env ? env : default_lock_dir();
+  if (mkdir(dir.c_str(), 0700) != 0 && errno != EEXIST) {
+    std::error_code ec;  // $HERD_LOCK_DIR may name a directory whose parents do not exist yet
+    fs::create_directories(fs::path(dir).parent_path(), ec);
+    if (mkdir(dir.c_str(), 0700) != 0 && errno != EEXIST)
+      throw LockDirUnsafe("lock directory " + dir + ": cannot create: " + std::strerror(errno));
+  }
+  check_lock_dir(dir);
   return dir;
 }
 

@@ -14,6 +14,13 @@ class DomainBusy : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// The lock directory or a lock file in it is one another user could have planted (a symbolic
+/// link, another user's directory...): refused, never followed. Exit status 3.
+class LockDirUnsafe : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// A domain this process holds until it ends (or the lease is destroyed). The lock dies with the
 /// process, so a killed run leaves nothing stale behind.
 class DomainLease {
@@ -41,13 +48,15 @@ class DomainLease {
 /// well within the ports DDS's port mapping leaves for a domain.
 constexpr int kMaxDomain = 199;
 
-/// The lock directory: $HERD_LOCK_DIR, else /tmp/herd-domains (made world-writable and sticky,
-/// like /tmp, so that every user's runs see each other's).
+/// The lock directory: $HERD_LOCK_DIR, else $XDG_RUNTIME_DIR/herd, else /tmp/herd-domains-UID,
+/// created 0700. Throws LockDirUnsafe when it is a symbolic link, not a directory, owned by
+/// another user (root's is accepted) or writable by others without the sticky bit.
 std::string lock_dir();
 
 /// `requested` (--domain, or $HERD_DOMAIN): that domain, refused with DomainBusy when another
 /// run holds it. Otherwise the lowest free domain of $HERD_DOMAIN_RANGE ("LO-HI", default
-/// 0-199). Throws std::invalid_argument for a bad $HERD_DOMAIN_RANGE, DomainBusy when none is free.
+/// 0-199). Throws std::invalid_argument for a bad $HERD_DOMAIN_RANGE, DomainBusy when none is free,
+/// LockDirUnsafe for a lock directory or lock file that is refused.
 DomainLease lease_domain(std::optional<int> requested);
 
 }  // namespace herd::cli

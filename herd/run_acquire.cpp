@@ -24,6 +24,8 @@ DomainLease lease(const ValidRun& v, const RunEnvironment& env) {
     return lease_domain(requested);
   } catch (const DomainBusy& e) {
     throw RunError(kExitRuntime, e.what());
+  } catch (const LockDirUnsafe& e) {
+    throw RunError(kExitRuntime, e.what());
   } catch (const std::invalid_argument& e) {
     throw RunError(kExitBadInput, e.what());
   }

@@ -16,25 +16,31 @@ namespace herd::cli {
 Verdict judge_exit(const Child& c, bool planned, bool world_restarts, const std::optional<AnnouncedEnd>& announced) {
   Verdict v;
   if (c.name == "world" && planned && world_restarts) {
-    v.note = "the world ended as the fault plan says (" + describe_status(c.status) +
+    v.note = "the world ended as the fault plan says (" + describe_status(c) +
              "); it goes on from its checkpoint";
   } else if (c.name == "world") {
     v.world_done = true;
     v.code = WIFEXITED(c.status) ? WEXITSTATUS(c.status) : kExitRuntime;
     if (!WIFEXITED(c.status) && announced)
       v.failure = "the world died after it announced its end (" + announced->reason + ", exit status " +
-                  std::to_string(announced->exit_code) + "): " + describe_status(c.status);
+                  std::to_string(announced->exit_code) + "): " + describe_status(c);
     else if (!WIFEXITED(c.status))
-      v.failure = "the world died: " + describe_status(c.status);
+      v.failure = "the world died: " + describe_status(c);
+    else if (announced && v.code != announced->exit_code)
+      v.failure = "the world announced its end with exit status " + std::to_string(announced->exit_code) + " (" +
+                  announced->reason + ") but exited with " + std::to_string(v.code);
   } else if (planned && !exited_cleanly(c.status)) {
-    v.note = c.name + " ended as the fault plan says: " + describe_status(c.status);
+    v.note = c.name + " ended as the fault plan says: " + describe_status(c);
   } else if (!exited_cleanly(c.status) && announced) {
     // The run is over and its outputs are the world's: an agent that dies as it leaves (Fast DDS
     // 2.9.1 can abort while it removes the world's participant) takes nothing from them.
-    v.after_end = c.name + ": " + describe_status(c.status);
-  } else if (!exited_cleanly(c.status)) {
-    // Status 0 is an agent that saw the world's end announcement before the world exited.
-    v.failure = c.name + " died: " + describe_status(c.status);
+    v.after_end = c.name + ": " + describe_status(c);
+  } else if (!announced) {
+    // Before the end, any status: the world goes on without it (it marks it lost), and the run's
+    // outputs say so. A status other than 0 fails the run as well. (Status 0 after the
+    // announcement is an agent that saw the end.)
+    v.ended_early = c.name + ": " + describe_status(c);
+    if (!exited_cleanly(c.status)) v.failure = c.name + " died: " + describe_status(c);
   }
   return v;
 }
@@ -47,6 +53,12 @@ bool judge_ended(Supervisor& sup, FaultScheduler* faults, const RunAnnouncements
     const bool planned = faults && faults->planned_death(c.name);
     const Verdict v = judge_exit(c, planned, faults != nullptr, world.ended());
     if (!v.note.empty()) spdlog::info("{}", v.note);
+    if (!v.ended_early.empty()) {
+      if (v.failure.empty())
+        spdlog::warn("{} before the world announced the end of the run; the world goes on without it "
+                     "(summary.json ended_early)", v.ended_early);
+      out.ended_early.push_back(v.ended_early);
+    }
     if (!v.after_end.empty()) {
       spdlog::warn("{} after the world announced the end of the run; the outputs are complete "
                    "(summary.json died_after_end; docs/troubleshooting.md)", v.after_end);
@@ -69,7 +81,12 @@ bool judge_ended(Supervisor& sup, FaultScheduler* faults, const RunAnnouncements
 
 Outcome monitor(Supervisor& sup, FaultScheduler* faults, const RunAnnouncements& world) {
   Outcome out;
+  bool told_end = false;
   while (true) {
+    if (const auto end = world.ended(); end && !told_end) {
+      spdlog::info("the world announced the end of the run: {} (exit status {})", end->reason, end->exit_code);
+      told_end = true;
+    }
     const bool faults_ahead = faults && faults->poll(sup);
     if (!out.at_tick_start && world.ticking()) out.at_tick_start = sup.usage_now();
     if (stop_requested()) {

@@ -121,6 +121,9 @@ struct Outcome {
   std::vector<std::string> external;  ///< agents the user started (--external): no usage known
   /// Agents that died after the world announced the end: "sheep-11: killed by signal 6 (Aborted)".
   std::vector<std::string> died_after_end;
+  /// Agents that ended, with any status, before the world announced the end (and not by the
+  /// fault plan): "sheep-2: exit status 0".
+  std::vector<std::string> ended_early;
 };
 
 /// What one ended child means for the run. `planned`: the fault plan ended it. `announced`: the
@@ -131,6 +134,7 @@ struct Verdict {
   std::string failure;  ///< empty: no failure
   std::string note;     ///< a planned end, for the log
   std::string after_end;  ///< an agent that died after the world announced the end: how
+  std::string ended_early;  ///< an agent that ended before the world announced the end: how
 };
 Verdict judge_exit(const Child& child, bool planned, bool world_restarts,
                    const std::optional<AnnouncedEnd>& announced = std::nullopt);

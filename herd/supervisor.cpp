@@ -23,6 +23,8 @@ double cpu_seconds(const struct rusage& u) {
   return u.ru_utime.tv_sec + u.ru_utime.tv_usec / 1e6 + u.ru_stime.tv_sec + u.ru_stime.tv_usec / 1e6;
 }
 
+std::string describe_status(const Child& c) { return c.wait_error.empty() ? describe_status(c.status) : c.wait_error; }
+
 std::string describe_status(int s) {
   if (WIFEXITED(s)) return "exit status " + std::to_string(WEXITSTATUS(s));
   if (WIFSIGNALED(s))
@@ -43,7 +45,7 @@ namespace {
 // Between fork and exec in a child of a multithreaded parent only async-signal-safe calls are
 // allowed: no stdio, no allocation. The message is put together before the fork.
 [[noreturn]] void exec_child(char* const* argv, char* const* envp, const char* log_file, const char* failed,
-                             std::size_t failed_len, pid_t parent) {
+                             std::size_t failed_len, pid_t parent, long max_fd) {
   // A supervisor killed with SIGKILL cannot clean up: make the kernel do it.
   prctl(PR_SET_PDEATHSIG, SIGKILL);
   if (getppid() != parent) _exit(127);
@@ -57,8 +59,11 @@ namespace {
     }
   }
   // Nothing of the supervisor's own (the discovery server's sockets, the viewer's port, the
-  // domain lock) may outlive it in a child.
-  close_range(3, ~0U, 0);
+  // domain lock) may outlive it in a child. Kernels before 5.9 (ENOSYS) and seccomp filters
+  // that do not know close_range (EPERM) refuse it: then one by one, up to the soft limit of
+  // open descriptors, read before the fork (a new descriptor is always below it).
+  if (close_range(3, ~0U, 0) != 0)
+    for (long fd = 3; fd < max_fd; ++fd) close(static_cast<int>(fd));
   if (envp)
     execve(argv[0], argv, envp);
   else
@@ -70,6 +75,14 @@ namespace {
   ignored = write(STDERR_FILENO, "\n", 1);
   (void)ignored;
   _exit(127);
+}
+
+// The soft limit of open descriptors (RLIMIT_NOFILE), read before the fork.
+long open_fd_limit() {
+  struct rlimit limit {};
+  constexpr long kMost = 1 << 20;  // "unlimited" or huge: a million close calls take ~0.1 s
+  if (getrlimit(RLIMIT_NOFILE, &limit) != 0 || limit.rlim_cur == RLIM_INFINITY) return kMost;
+  return std::min(static_cast<long>(limit.rlim_cur), kMost);
 }
 
 std::vector<char*> pointers(std::vector<std::string>& strings) {
@@ -91,11 +104,13 @@ void Supervisor::start(Child child) {
   std::vector<char*> envp = pointers(child.env);
   const std::string failed = "cannot start " + child.argv[0] + ": ";
   const pid_t parent = getpid();
+  const long max_fd = open_fd_limit();
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("fork failed: " + std::string(std::strerror(errno)));
   if (pid == 0)
     exec_child(argv.data(), child.env.empty() ? nullptr : envp.data(),
-               child.log_file.empty() ? nullptr : child.log_file.c_str(), failed.data(), failed.size(), parent);
+               child.log_file.empty() ? nullptr : child.log_file.c_str(), failed.data(), failed.size(), parent,
+               max_fd);
   if (before != children_.end()) {  // an earlier incarnation: its usage stays in the totals
     child.peak_rss_kb = before->second.peak_rss_kb;
     child.cpu_s = before->second.cpu_s;
@@ -113,14 +128,24 @@ void Supervisor::collect() {
     if (!c.running) continue;
     int status = 0;
     struct rusage usage {};
-    if (wait4(c.pid, &status, WNOHANG, &usage) == c.pid) {
-      c.running = false;
+    pid_t r = -1;
+    while ((r = wait4(c.pid, &status, WNOHANG, &usage)) < 0 && errno == EINTR) {
+    }
+    if (r == 0) continue;  // still running
+    c.running = false;
+    if (r == c.pid) {
       c.status = status;
       c.peak_rss_kb = std::max(c.peak_rss_kb, static_cast<long>(usage.ru_maxrss));
       c.cpu_s += cpu_seconds(usage);
       c.context_switches += usage.ru_nvcsw + usage.ru_nivcsw;
-      unreported_.push_back(c);
+    } else {
+      // ECHILD: something else in this process reaped it (or SIGCHLD is ignored). It is gone, and
+      // how it ended cannot be known: waiting on would wait forever.
+      c.status = kStatusUnknown;
+      c.wait_error = "its exit status is unknown: wait4(" + std::to_string(c.pid) + ") failed: " +
+                     std::strerror(errno) + " (reaped elsewhere)";
     }
+    unreported_.push_back(c);
   }
 }
 

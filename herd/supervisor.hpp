@@ -10,6 +10,10 @@
 
 namespace herd::cli {
 
+/// Child::status of a child that ended without a status (its wait_error says why): neither a
+/// clean exit nor any exit status, for exited_cleanly and the macros of <sys/wait.h> alike.
+constexpr int kStatusUnknown = -1;
+
 struct Child {
   std::string name;               ///< "world", "sheepdog", "sheep-3"
   std::vector<std::string> argv;  ///< argv[0] is the executable path
@@ -20,6 +24,9 @@ struct Child {
   pid_t pid = -1;
   bool running = false;
   int status = 0;                 ///< raw wait status once it ended
+  /// Not empty: it ended but its status is unknown (wait4 failed: ECHILD, reaped elsewhere), and
+  /// status is kStatusUnknown; why.
+  std::string wait_error = {};
   // Over every incarnation of this name (a crashed and restarted process), once it ended.
   long peak_rss_kb = 0;           ///< the largest ru_maxrss
   double cpu_s = 0.0;             ///< user + system CPU time, summed
@@ -35,6 +42,8 @@ bool exited_cleanly(int wait_status);
 
 /// "exit status 3", "killed by signal 9 (Killed)".
 std::string describe_status(int wait_status);
+/// describe_status of its status, or its wait_error when its status is unknown.
+std::string describe_status(const Child& child);
 
 /// User + system CPU time of a getrusage / wait4 record, in seconds.
 double cpu_seconds(const struct rusage& usage);

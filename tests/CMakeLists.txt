@@ -20,6 +20,7 @@ add_executable(herd_unit_tests
   unit/test_tick_engine.cpp
   unit/test_registry.cpp
   unit/test_sim_network.cpp
+  unit/test_file_io.cpp
 )
 target_link_libraries(herd_unit_tests PRIVATE herd_core GTest::gmock GTest::gtest_main)
 # topics.hpp spells the topic names; it is header-only and includes no DDS header.

@@ -45,13 +45,15 @@ int WorldApp::finish(const RunEnding& ending) {
     spdlog::error("{}", e.what());
     end = {"an output could not be written: " + std::string(e.what()), kExitRuntime, false};
   }
-  announce_end(end);
+  // summary.json before the announcement: the end announced is the one this process exits with,
+  // also when that last write fails.
   try {
     recorder_.summary(summary(end));
   } catch (const WriteError& e) {
     spdlog::error("{}", e.what());
-    end.exit_code = kExitRuntime;
+    end = {"an output could not be written: " + std::string(e.what()), kExitRuntime, false};
   }
+  announce_end(end);
   spdlog::info("end: {} after {:.2f} s simulated, {:.2f} s wall; outputs in {}", end.reason, t(),
                (now_ns() - wall_.started_ns) / 1e9, recorder_.dir());
   // Give the durable end announcement a moment to reach everyone before the participant goes.

@@ -1,6 +1,9 @@
 // Checked file writes: every failed or short write is a WriteError naming the file and the OS error.
 #include "herd/file_io.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstdarg>
 #include <cstring>
@@ -19,14 +22,28 @@ std::string os_error(int err) { return err ? std::strerror(err) : "short write";
 WriteError::WriteError(const std::string& path, const std::string& problem)
     : std::runtime_error(path + ": " + problem), path_(path) {}
 
+void sync_directory(const std::string& dir) {
+  const int fd = open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) throw WriteError(dir, "cannot open the directory to flush it: " + os_error(errno));
+  const bool synced = fsync(fd) == 0;
+  const int err = errno;
+  if (close(fd) != 0 && synced) throw WriteError(dir, "cannot close the directory: " + os_error(errno));
+  if (!synced) throw WriteError(dir, "fsync of the directory failed: " + os_error(err));
+}
+
+// The bytes on the disk before the rename, and the rename on the disk before the caller goes on:
+// after a crash of the machine the file is the old one or the new one, whole.
 void write_file_atomic(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".tmp";
   CheckedFile out(tmp, "w");
   out.puts(text);
+  out.sync();
   out.close();
   std::error_code ec;
   fs::rename(tmp, path, ec);
   if (ec) throw WriteError(path, "cannot rename " + tmp + " to it: " + ec.message());
+  const fs::path dir = fs::path(path).parent_path();
+  sync_directory(dir.empty() ? "." : dir.string());
 }
 
 void copy_file_checked(const std::string& from, const std::string& to) {
@@ -84,6 +101,12 @@ void CheckedFile::flush() {
   if (!f_) throw WriteError(path_, "write after close");
   errno = 0;
   if (std::fflush(f_) != 0 || std::ferror(f_)) fail("write failed");
+}
+
+void CheckedFile::sync() {
+  flush();
+  errno = 0;
+  if (fsync(fileno(f_)) != 0) fail("fsync failed");
 }
 
 void CheckedFile::close() {

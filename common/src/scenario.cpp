@@ -8,6 +8,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -55,6 +56,20 @@ Rect read_obstacle(const Field& f, const Rect& arena) {
           "the obstacle leaves the arena " + fmt(Vec2(arena.x, arena.y)) + " to " +
               fmt(Vec2(arena.x + arena.l, arena.y + arena.w)));
   return r;
+}
+
+// The name becomes part of a path (the default run directory runs/NAME-STAMP) and of log lines:
+// letters, digits, '-', '_' and '.' only, so that it never means anything to a shell or a path.
+std::string read_name(const Field& f) {
+  const std::string name = f.text();
+  f.check(!name.empty(), "must not be empty");
+  const auto bad = std::find_if(name.begin(), name.end(), [](unsigned char c) {
+    return !(std::isalnum(c) || c == '-' || c == '_' || c == '.');
+  });
+  if (bad != name.end())
+    f.fail("'" + name + "' holds the character '" + std::string(1, *bad) +
+           "': a name may hold only letters, digits, '-', '_' and '.'");
+  return name;
 }
 
 // A name the registry knows; anything else names the field and lists the known ones.
@@ -188,9 +203,7 @@ ScenarioDef parse_scenario(const std::string& yaml_text, const std::string& sour
 
   ScenarioDef def;
   def.source = source;
-  const Field name = root.require("name");
-  def.name = name.text();
-  name.check(!def.name.empty(), "must not be empty");
+  def.name = read_name(root.require("name"));
   def.arena = read_arena(root.require("arena"));
   if (auto obs = root.optional("obstacles"))
     for (const Field& o : obs->items()) def.obstacles.push_back(read_obstacle(o, def.arena));

@@ -2,6 +2,7 @@
 # where the supervisor is under test, no DDS traffic.
 add_executable(herd_cli_tests
   test_supervisor.cpp
+  test_domain_lock.cpp
   test_run_steps.cpp
   test_sweep.cpp
 )

@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 namespace herd::cli {
 namespace {
@@ -248,6 +249,40 @@ TEST(JudgeExit, AnAgentThatDiesAfterTheAnnouncedEndIsNotedNotAFailure) {
   EXPECT_TRUE(judge_exit(ended("sheep-11", 0), false, false, AnnouncedEnd{"goal reached", 0}).after_end.empty());
 }
 
+// An agent that ends before the world announced the end, even with status 0, is reported; the
+// world goes on without it. After the announcement status 0 is an agent that saw the end.
+TEST(JudgeExit, AnAgentThatEndsBeforeTheAnnouncedEndIsReportedWhateverItsStatus) {
+  const Verdict clean = judge_exit(ended("sheep-2", 0), false, false);
+  EXPECT_EQ(clean.ended_early, "sheep-2: exit status 0");
+  EXPECT_TRUE(clean.failure.empty()) << clean.failure;
+  const Verdict killed = judge_exit(ended("sheep-2", SIGKILL), false, false);
+  EXPECT_NE(killed.ended_early.find("sheep-2: killed by signal 9"), std::string::npos) << killed.ended_early;
+  EXPECT_NE(killed.failure.find("sheep-2 died"), std::string::npos);
+  EXPECT_TRUE(judge_exit(ended("sheep-2", 0), false, false, AnnouncedEnd{"goal reached", 0}).ended_early.empty());
+  EXPECT_TRUE(judge_exit(ended("sheep-2", SIGKILL), true, true).ended_early.empty());  // the fault plan's
+}
+
+// The world exits with the status it announced; when it does not, the run says so and fails.
+TEST(JudgeExit, AWorldThatExitsWithAnotherStatusThanItAnnouncedFailsTheRun) {
+  const Verdict v = judge_exit(ended("world", 3 << 8), false, false, AnnouncedEnd{"goal reached", 0});
+  EXPECT_TRUE(v.world_done);
+  EXPECT_NE(v.failure.find("announced its end with exit status 0 (goal reached) but exited with 3"), std::string::npos)
+      << v.failure;
+  EXPECT_TRUE(judge_exit(ended("world", 3 << 8), false, false, AnnouncedEnd{"an output could not be written", 3})
+                  .failure.empty());
+}
+
+// A child reaped behind the supervisor's back has no status to give: the world's end is a failure
+// that says so, never a wait without end or a status 0 made up.
+TEST(JudgeExit, AWorldWhoseStatusIsUnknownFailsTheRunSayingWhy) {
+  Child world = ended("world", kStatusUnknown);
+  world.wait_error = "its exit status is unknown: wait4(12) failed: No child processes (reaped elsewhere)";
+  const Verdict v = judge_exit(world, false, false);
+  EXPECT_TRUE(v.world_done);
+  EXPECT_EQ(v.code, kExitRuntime);
+  EXPECT_NE(v.failure.find("reaped elsewhere"), std::string::npos) << v.failure;
+}
+
 TEST(Validate, RefusesContradictoryFlagsWithExitTwo) {
   RunOptions o;
   o.scenario = kOpenField;
@@ -293,6 +328,21 @@ TEST(CompleteSummary, AddsEveryProcessAndTheCostPerTickToTheWorldsSummary) {
   EXPECT_EQ(read_summary_file(dir), s);  // what it returns is what it wrote
 }
 
+TEST(CompleteSummary, AnAgentThatEndedEarlyIsInSummaryJsonAndEventsLog) {
+  const fs::path dir = scratch("summary_ended_early");
+  std::ofstream(dir / "summary.json") << R"({"scenario": "s", "ticks": 100, "sim_time_s": 2.0, "end_reason": "goal reached"})";
+  std::ofstream(dir / "events.log") << "t=0.00 startup\n";
+  Outcome out;
+  out.code = 0;
+  out.ended_early = {"sheep-2: exit status 0"};
+  const nlohmann::json s = complete_summary(dir, Supervisor{}, out);
+  EXPECT_EQ(s["ended_early"], nlohmann::json::array({"sheep-2: exit status 0"}));
+  std::stringstream events;
+  events << std::ifstream(dir / "events.log").rdbuf();
+  EXPECT_EQ(events.str(), "t=0.00 startup\nt=2.00 herd run: sheep-2: exit status 0, before the world announced the "
+                          "end of the run (summary.json ended_early)\n");
+}
+
 TEST(CompleteSummary, AFailureWithoutAWorldSummarySaysWhyAndExitThree) {
   const fs::path dir = scratch("summary_failed");
   Outcome out;
@@ -312,6 +362,27 @@ TEST(CompleteSummary, AFailedWriteIsAWriteErrorNamingTheFile) {
   } catch (const WriteError& e) {
     EXPECT_NE(std::string(e.what()).find((dir / "summary.json").string()), std::string::npos) << e.what();
   }
+}
+
+}  // namespace
+}  // namespace herd::cli
+
+#include "in_process.hpp"
+
+namespace herd::cli {
+namespace {
+
+// The plot gets the run directory as one argument: a quote, a space or a ';' in it means nothing.
+TEST(DrawPlot, TakesARunDirectoryWithAQuoteAndASpaceAsOneArgument) {
+  if (!fs::exists("/usr/bin/python3") || std::system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") != 0)
+    GTEST_SKIP() << "no /usr/bin/python3 with matplotlib";
+  const fs::path dir = scratch("plot") / "it's a run; touch x";
+  const nlohmann::json s = run_in_process(load_scenario(kOpenField), dir);
+  ASSERT_EQ(s.value("exit_code", -1), 0) << s.dump();
+  draw_plot(dir);
+  EXPECT_TRUE(fs::exists(dir / "trajectory.png"));
+  EXPECT_FALSE(fs::exists(dir.parent_path() / "x"));
+  EXPECT_FALSE(fs::exists("x"));
 }
 
 }  // namespace

@@ -3,13 +3,33 @@
 
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
+
+// close_range as an old kernel (ENOSYS) or a seccomp filter that does not know it (EPERM) gives
+// it, on demand: this executable's definition wins over libc's for herd_cli, a static library.
+// Called between fork and exec: only async-signal-safe work here.
+namespace {
+std::atomic<bool> g_refuse_close_range{false};
+}  // namespace
+
+extern "C" int close_range(unsigned int first, unsigned int last, int flags) noexcept {
+  if (g_refuse_close_range) {
+    errno = ENOSYS;
+    return -1;
+  }
+  return static_cast<int>(syscall(SYS_close_range, first, last, flags));
+}
 
 namespace herd::cli {
 namespace {
@@ -44,6 +64,40 @@ TEST(Supervisor, LosesNoExitAmongManyShortLivedChildren) {
   EXPECT_EQ(seen.size(), static_cast<std::size_t>(kChildren));
   for (const auto& [name, n] : seen) EXPECT_EQ(n, 1) << name << " reported " << n << " times";
   EXPECT_TRUE(sup.reap().empty());
+}
+
+// Something else in the process reaped the child (a waitpid of its own, SIGCHLD ignored): wait4
+// gives ECHILD. The supervisor must stop waiting for it and say that its status is unknown.
+TEST(Supervisor, AChildReapedElsewhereEndsTheWaitWithItsStatusUnknown) {
+  Supervisor sup;
+  sup.start(shell("a", "exit 0"));
+  const pid_t pid = sup.children().at("a").pid;
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);  // behind the supervisor's back
+  EXPECT_TRUE(sup.wait_all(3000)) << "still waiting for a child that is gone";
+  const std::vector<Child> ended = sup.reap();
+  ASSERT_EQ(ended.size(), 1u);
+  EXPECT_FALSE(exited_cleanly(ended[0].status)) << "a status 0 made up for a child whose status is unknown";
+  EXPECT_NE(describe_status(ended[0]).find("unknown"), std::string::npos) << describe_status(ended[0]);
+  EXPECT_NE(describe_status(ended[0]).find(std::strerror(ECHILD)), std::string::npos) << describe_status(ended[0]);
+}
+
+// A descriptor of the supervisor's without O_CLOEXEC reaches no child, also where close_range is
+// refused: the child closes them one by one instead.
+TEST(Supervisor, AChildInheritsNoDescriptorAlsoWhereCloseRangeIsRefused) {
+  const int fd = open("/dev/null", O_RDONLY);  // no O_CLOEXEC on purpose
+  ASSERT_GE(fd, 3);
+  const std::string check = "[ -e /proc/self/fd/" + std::to_string(fd) + " ] && exit 1; exit 0";
+  for (const bool refuse : {false, true}) {
+    g_refuse_close_range = refuse;
+    Supervisor sup;
+    sup.start(shell("fds", check));
+    ASSERT_TRUE(sup.wait_all(10000));
+    EXPECT_TRUE(exited_cleanly(sup.children().at("fds").status))
+        << "descriptor " << fd << " reached the child" << (refuse ? " (close_range refused)" : "");
+  }
+  g_refuse_close_range = false;
+  close(fd);
 }
 
 TEST(Supervisor, ARestartedChildKeepsTheUsageOfItsEarlierIncarnation) {

@@ -20,6 +20,7 @@ add_executable(herd_integration_tests
   test_external.cpp
   test_simtime.cpp
   test_teardown.cpp
+  test_reports.cpp
 )
 target_link_libraries(herd_integration_tests PRIVATE herd_test_harness herd_dds GTest::gtest_main)
 target_compile_definitions(herd_integration_tests PRIVATE
@@ -80,3 +81,10 @@ add_test(NAME torn_lines
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/torn_lines_test.sh $<TARGET_FILE:herd> ${CMAKE_BINARY_DIR}/share/herd
                  ${CMAKE_BINARY_DIR}/test-runs/torn_lines)
 set_tests_properties(torn_lines PROPERTIES LABELS integration TIMEOUT 120 SKIP_RETURN_CODE 77)
+
+# summary.json and checkpoint.json flushed to the disk (fsync of the file, rename, fsync of the
+# directory), seen under strace on a real run over DDS. Skipped (77) without strace or ptrace.
+add_test(NAME fsync_outputs
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fsync_test.sh $<TARGET_FILE:herd> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_BINARY_DIR}/test-runs/fsync 143)
+set_tests_properties(fsync_outputs PROPERTIES LABELS integration TIMEOUT 300 SKIP_RETURN_CODE 77)

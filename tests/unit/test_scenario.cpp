@@ -309,6 +309,15 @@ TEST(ScenarioError, NonFiniteNumber) {
 
 TEST(ScenarioError, NameNotAString) { EXPECT_TRUE(parse_fails(with("name: test", "name: [a, b]"), "name", "expected a string")); }
 
+// The name is part of the default run directory: nothing in it may mean anything to a shell.
+TEST(ScenarioError, NameWithACharacterOutsideTheRule) {
+  EXPECT_TRUE(parse_fails(with("name: test", R"(name: "a'b;touch x")"), "name", "holds the character '''"));
+  EXPECT_TRUE(parse_fails(with("name: test", "name: a b"), "name", "only letters, digits, '-', '_' and '.'"));
+  EXPECT_TRUE(parse_fails(with("name: test", "name: runs/x"), "name", "'/'"));
+  EXPECT_TRUE(parse_fails(with("name: test", R"(name: "")"), "name", "must not be empty"));
+  EXPECT_NO_THROW(parse_scenario(with("name: test", "name: Open-field_2.v1"), "ok.yaml"));
+}
+
 // ---- arena and obstacles ----
 
 TEST(ScenarioError, ArenaSizeNotPositive) { EXPECT_TRUE(parse_fails(with("size: [15.0, 15.0]", "size: [15.0, 0.0]"), "arena.size", "> 0")); }

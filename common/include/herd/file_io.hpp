@@ -19,8 +19,14 @@ class WriteError : public std::runtime_error {
 };
 
 /// Writes `text` to `path` through `path.tmp` and a rename, so that a reader never sees half a
-/// file. Throws WriteError.
+/// file, and flushes both to the disk (fsync of the file before the rename, of its directory
+/// after), so that after a crash of the machine it is the old file or the new one. Throws
+/// WriteError, also when an fsync fails.
 void write_file_atomic(const std::string& path, const std::string& text);
+
+/// fsync of a directory: the names created, renamed or removed in it are on the disk. Throws
+/// WriteError.
+void sync_directory(const std::string& dir);
 
 /// Copies `from` to `to`, overwriting. Throws WriteError (also when `from` cannot be read).
 void copy_file_checked(const std::string& from, const std::string& to);
@@ -42,6 +48,8 @@ class CheckedFile {
   void printf(const char* format, ...) __attribute__((format(printf, 2, 3)));
   void puts(const std::string& text);
   void flush();
+  /// flush(), then fsync: what was written is on the disk. Throws WriteError.
+  void sync();
   /// Flushes and closes; throws WriteError when either fails.
   void close();
   /// Bytes from the start of the file to the end of what was written (flushes first).
