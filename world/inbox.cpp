@@ -9,7 +9,8 @@
 namespace herd::world {
 
 Inbox::Inbox(int agents)
-    : waiting_(agents, false), slot_(agents), newest_(agents), hello_(agents, false), counts_(agents) {}
+    : waiting_(agents, false), slot_(agents), newest_(agents), hello_(agents, false), gone_(agents, false),
+      counts_(agents) {}
 
 void Inbox::deliver(const msg::Command& command) {
   const std::int64_t now = now_ns();
@@ -22,6 +23,7 @@ void Inbox::deliver(const msg::Command& command) {
     if (counts_[id].wrong_tick++ == 0) wrong_ticks_.push_back({id, command.tick(), published_});
     return;
   }
+  if (gone_[id]) return;  // written before its writer left, delivered after: counted, never applied
   newest_[id] = Arrival{command, now};
   if (command.tick() == expected_ && !slot_[id]) {
     // Also from an agent the world stopped waiting for: that is how it learns it is back.
@@ -63,7 +65,10 @@ void Inbox::wait_all(std::chrono::steady_clock::time_point deadline) {
 
 void Inbox::abandon(int id) {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (id < 0 || id >= static_cast<int>(waiting_.size()) || !waiting_[id]) return;
+  if (id < 0 || id >= static_cast<int>(waiting_.size())) return;
+  gone_[id] = true;
+  newest_[id].reset();  // realtime: an agent that left is not back with its last command
+  if (!waiting_[id]) return;
   waiting_[id] = false;
   if (!slot_[id] && --pending_ == 0) cv_.notify_all();
 }
@@ -73,6 +78,11 @@ std::vector<std::optional<Inbox::Arrival>> Inbox::take_expected() {
   auto out = slot_;
   for (auto& s : slot_) s.reset();
   return out;
+}
+
+void Inbox::rejoined(int id) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (id >= 0 && id < static_cast<int>(gone_.size())) gone_[id] = false;
 }
 
 std::vector<Inbox::Arrival> Inbox::take_late() {

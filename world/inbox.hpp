@@ -32,8 +32,11 @@ class Inbox {
   /// earlier ones; wait_all returns once all of those arrived or the deadline passed.
   void expect(std::uint64_t tick, const std::vector<bool>& waiting);
   void wait_all(std::chrono::steady_clock::time_point deadline);
-  /// Called on a DDS thread when agent `id` is gone: the current tick no longer waits for it.
+  /// Called on a DDS thread when agent `id` is gone (its last command writer left): the current
+  /// tick no longer waits for it, and what it wrote before it left, taken or delivered later,
+  /// moves no body and brings it back to no one, until a writer of it is matched again (rejoined).
   void abandon(int id);
+  void rejoined(int id);
   /// Commands for the expected tick (nullopt: not arrived).
   std::vector<std::optional<Arrival>> take_expected();
   /// Commands that arrived for an earlier tick than the expected one, since the last call.
@@ -75,6 +78,7 @@ class Inbox {
   std::vector<std::optional<Arrival>> newest_;
   std::vector<Arrival> late_;
   std::vector<bool> hello_;
+  std::vector<bool> gone_;  // by agent id: no command writer of it matched (abandon .. rejoined)
   std::vector<LinkCounts> counts_;
 };
 

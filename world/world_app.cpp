@@ -109,6 +109,7 @@ void WorldApp::open_endpoints() {
         },
         [this, id](int current, int change) {
           if (change < 0 && current == 0) inbox_.abandon(id);
+          if (change > 0) inbox_.rejoined(id);
           notices_.liveliness(id, current > 0);
         }));
   }

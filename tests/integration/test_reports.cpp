@@ -64,6 +64,7 @@ TEST(Reports, AnAgentThatExitsZeroMidRunIsReportedAndCountedAsLost) {
   EXPECT_EQ(s["processes"]["sheep-2"].value("ended", ""), "exit status 0");
   const std::string events = read_file(dir + "/run/events.log");
   EXPECT_TRUE(has(events, "agent lost: sheep-2")) << events;  // the world stopped waiting for it
+  EXPECT_FALSE(has(events, "agent back: sheep-2")) << events;  // and took no command it wrote before
   EXPECT_TRUE(has(events, "herd run: sheep-2: exit status 0, before the world announced the end")) << events;
   EXPECT_TRUE(has(out, "sheep-2: exit status 0 before the world announced the end of the run")) << out;
   EXPECT_TRUE(has(out, "ended early       sheep-2: exit status 0")) << out;

@@ -86,6 +86,22 @@ TEST(Inbox, AnAbandonedAgentIsNotWaitedFor) {
   EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(5));
 }
 
+// An agent whose command writer left: what it wrote before (realtime's newest), or what arrives
+// from it after, is no command of a live agent. A writer matched again brings it back.
+TEST(Inbox, WhatAnAgentWroteBeforeItLeftIsNotTakenAfter) {
+  Inbox inbox(2);
+  inbox.expect(3, {true, true});
+  inbox.deliver(command(1, 3, 1));
+  inbox.abandon(1);
+  EXPECT_FALSE(inbox.take_newest()[1]);
+  inbox.deliver(command(1, 3, 2));  // delivered after its writer was reported gone
+  EXPECT_FALSE(inbox.take_newest()[1]);
+  EXPECT_EQ(inbox.link_counts()[1].commands.received(), 2u);  // counted all the same
+  inbox.rejoined(1);
+  inbox.deliver(command(1, 3, 3));
+  EXPECT_TRUE(inbox.take_newest()[1]);
+}
+
 TEST(Inbox, CountsGapsInTheCommandStream) {
   Inbox inbox(1);
   inbox.expect(0, {true});
