@@ -83,8 +83,11 @@ add_test(NAME torn_lines
 set_tests_properties(torn_lines PROPERTIES LABELS integration TIMEOUT 120 SKIP_RETURN_CODE 77)
 
 # summary.json and checkpoint.json flushed to the disk (fsync of the file, rename, fsync of the
-# directory), seen under strace on a real run over DDS. Skipped (77) without strace or ptrace.
+# directory) by the real processes of a run over DDS, seen through an LD_PRELOAD shim.
+add_library(herd_fsync_shim SHARED fsync_shim.cpp)
+target_link_libraries(herd_fsync_shim PRIVATE ${CMAKE_DL_LIBS})
 add_test(NAME fsync_outputs
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fsync_test.sh $<TARGET_FILE:herd> ${PROJECT_SOURCE_DIR}
-                 ${CMAKE_BINARY_DIR}/test-runs/fsync 143)
-set_tests_properties(fsync_outputs PROPERTIES LABELS integration TIMEOUT 300 SKIP_RETURN_CODE 77)
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fsync_test.sh $<TARGET_FILE:herd> $<TARGET_FILE:herd_fsync_shim>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-runs/fsync 143)
+set_tests_properties(fsync_outputs PROPERTIES LABELS integration TIMEOUT 300)
+add_dependencies(herd_integration_tests herd_fsync_shim)
