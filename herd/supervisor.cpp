@@ -103,6 +103,10 @@ void Supervisor::start(Child child) {
   std::vector<char*> argv = pointers(child.argv);
   std::vector<char*> envp = pointers(child.env);
   const std::string failed = "cannot start " + child.argv[0] + ": ";
+  // With SIGCHLD ignored (inherited from whoever started herd) the kernel reaps every child at
+  // once and no exit status is left to read: the supervisor needs them.
+  struct sigaction chld {};
+  if (sigaction(SIGCHLD, nullptr, &chld) == 0 && chld.sa_handler == SIG_IGN) signal(SIGCHLD, SIG_DFL);
   const pid_t parent = getpid();
   const long max_fd = open_fd_limit();
   const pid_t pid = fork();

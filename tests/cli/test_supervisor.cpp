@@ -82,6 +82,17 @@ TEST(Supervisor, AChildReapedElsewhereEndsTheWaitWithItsStatusUnknown) {
   EXPECT_NE(describe_status(ended[0]).find(std::strerror(ECHILD)), std::string::npos) << describe_status(ended[0]);
 }
 
+// SIGCHLD ignored, as a shell or wrapper may leave it: the kernel would reap every child at once.
+// The supervisor takes it back to the default, and reads the status.
+TEST(Supervisor, ReadsTheStatusAlsoWhenItWasStartedWithSigchldIgnored) {
+  signal(SIGCHLD, SIG_IGN);
+  Supervisor sup;
+  sup.start(shell("a", "exit 4"));
+  ASSERT_TRUE(sup.wait_all(3000));
+  EXPECT_EQ(exit_code_of(sup.children().at("a").status), 4) << describe_status(sup.children().at("a"));
+  signal(SIGCHLD, SIG_DFL);
+}
+
 // A descriptor of the supervisor's without O_CLOEXEC reaches no child, also where close_range is
 // refused: the child closes them one by one instead.
 TEST(Supervisor, AChildInheritsNoDescriptorAlsoWhereCloseRangeIsRefused) {
