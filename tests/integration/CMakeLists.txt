@@ -20,6 +20,7 @@ add_executable(herd_integration_tests
   test_external.cpp
   test_simtime.cpp
   test_teardown.cpp
+  test_reports.cpp
 )
 target_link_libraries(herd_integration_tests PRIVATE herd_test_harness herd_dds GTest::gtest_main)
 target_compile_definitions(herd_integration_tests PRIVATE
@@ -80,3 +81,13 @@ add_test(NAME torn_lines
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/torn_lines_test.sh $<TARGET_FILE:herd> ${CMAKE_BINARY_DIR}/share/herd
                  ${CMAKE_BINARY_DIR}/test-runs/torn_lines)
 set_tests_properties(torn_lines PROPERTIES LABELS integration TIMEOUT 120 SKIP_RETURN_CODE 77)
+
+# summary.json and checkpoint.json flushed to the disk (fsync of the file, rename, fsync of the
+# directory) by the real processes of a run over DDS, seen through an LD_PRELOAD shim.
+add_library(herd_fsync_shim SHARED fsync_shim.cpp)
+target_link_libraries(herd_fsync_shim PRIVATE ${CMAKE_DL_LIBS})
+add_test(NAME fsync_outputs
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fsync_test.sh $<TARGET_FILE:herd> $<TARGET_FILE:herd_fsync_shim>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-runs/fsync 143)
+set_tests_properties(fsync_outputs PROPERTIES LABELS integration TIMEOUT 300)
+add_dependencies(herd_integration_tests herd_fsync_shim)
