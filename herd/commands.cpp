@@ -11,6 +11,7 @@
 #include "view/view_command.hpp"
 
 #include "herd/dds/discovery_server.hpp"
+#include "herd/dds/end_process.hpp"
 #include "herd/dds/log.hpp"
 #include "herd/dds/process.hpp"
 #include "herd/dds/static_endpoints.hpp"
@@ -192,6 +193,9 @@ int finish(const ValidRun& v, Supervisor& sup, const Outcome& out, const view::V
     spdlog::warn("agents still running 5 s after the end; stopping them");
     sup.stop_all(2000);
   }
+  if (out.end_heard_ns)
+    spdlog::info("every process of the run ended {:.3f} s after the world announced the end",
+                 (now_ns() - out.end_heard_ns) / 1e9);
   const nlohmann::json summary = complete_summary(v.dir, sup, out);
   if (v.o.plot && fs::exists(v.dir / "trajectory.csv")) draw_plot(v.dir);
   print_summary(summary, v.dir);
@@ -201,14 +205,15 @@ int finish(const ValidRun& v, Supervisor& sup, const Outcome& out, const view::V
 }
 
 /// Starts the children and watches them; any exception on the way is the run's failure.
+/// `herd` is herd run's participant: it stays until the process ends (end_process).
 Outcome start_and_monitor(const ValidRun& v, const Acquired& a, const Discovery& d, const ChildSetup& setup,
-                          Supervisor& sup) {
+                          Supervisor& sup, std::unique_ptr<RunParticipant>& herd) {
   Outcome out;
   out.external = v.o.external;
   try {
     // Before the children: its start costs no CPU that their discovery needs, and it is there for
     // the world to find among the first.
-    const std::unique_ptr<RunParticipant> herd = make_participant(v, a, d);
+    herd = make_participant(v, a, d);
     const std::vector<Child> children = build_children(v, a, setup);
     for (const Child& c : children) sup.start(c);
     spdlog::info("started the world, the sheepdog and {} sheep{} on domain {}{}, run {}{}; outputs in {}", v.sheep(),
@@ -245,8 +250,11 @@ int run_processes(const ValidRun& v, const RunEnvironment& env) {
     if (const int bad = open_run_viewer(a.lease.domain(), v.o.view_port, own_options(d, node), viewer)) return bad;
   }
   Supervisor sup;
-  const Outcome out = start_and_monitor(v, a, d, setup, sup);
-  return finish(v, sup, out, viewer.get());
+  std::unique_ptr<RunParticipant> herd;
+  const Outcome out = start_and_monitor(v, a, d, setup, sup, herd);
+  // herd run's participant, the discovery server's and the viewer's are not deleted: an agent the
+  // user started may still hear them leave, and remove them (end_process.hpp).
+  end_process(finish(v, sup, out, viewer.get()));
 }
 
 /// --in-process: no process boundary to inject a fault at, and no wall clock to tick on.

@@ -82,6 +82,7 @@ Outcome monitor(Supervisor& sup, FaultScheduler* faults, const RunAnnouncements&
     std::this_thread::sleep_for(std::chrono::milliseconds(faults_ahead ? 1 : 20));
   }
   if (!out.failure.empty()) out.code = kExitRuntime;
+  if (const auto ended = world.ended()) out.end_heard_ns = ended->heard_ns;
   return out;
 }
 

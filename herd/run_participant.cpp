@@ -2,6 +2,7 @@
 // world's simulated clock for a fault plan.
 #include "run_participant.hpp"
 
+#include "herd/dds/process.hpp"
 #include "herd/dds/topics.hpp"
 
 namespace herd::cli {
@@ -10,7 +11,7 @@ void RunAnnouncements::heard(const msg::RunControl& c) {
   if (c.run_id() != run_id_) return;  // a durable sample of another run on this domain
   std::lock_guard<std::mutex> lock(mutex_);
   if (c.state() == msg::RUN_TICKING) ticking_ = true;
-  if (c.state() == msg::RUN_ENDED) ended_ = AnnouncedEnd{c.reason(), c.exit_code()};
+  if (c.state() == msg::RUN_ENDED && !ended_) ended_ = AnnouncedEnd{c.reason(), c.exit_code(), now_ns()};
 }
 
 bool RunAnnouncements::ticking() const {

@@ -18,6 +18,7 @@ namespace herd::cli {
 struct AnnouncedEnd {
   std::string reason;
   int exit_code = 0;
+  std::int64_t heard_ns = 0;  ///< when herd run heard it first (now_ns); the world announces it twice
 };
 
 /// What the worlds of one run announced on herd/control, as herd run heard it. Fed from a DDS

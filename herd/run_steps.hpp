@@ -121,6 +121,7 @@ struct Outcome {
   std::vector<std::string> external;  ///< agents the user started (--external): no usage known
   /// Agents that died after the world announced the end: "sheep-11: killed by signal 6 (Aborted)".
   std::vector<std::string> died_after_end;
+  std::int64_t end_heard_ns = 0;  ///< when herd run heard the world's end announcement; 0: never
 };
 
 /// What one ended child means for the run. `planned`: the fault plan ended it. `announced`: the

@@ -5,6 +5,7 @@
 
 #include "herd/dds/agent_session.hpp"
 #include "herd/dds/convert.hpp"
+#include "herd/dds/end_process.hpp"
 #include "herd/dds/fault_transport.hpp"
 #include "herd/dds/log.hpp"
 #include "herd/dds/process.hpp"
@@ -92,6 +93,7 @@ class Agent {
   int id_;
   pb::object law_;
   std::atomic<bool> failed_{false};
+  bool ran_ = false;
 };
 
 void Agent::fail(std::uint64_t tick, const std::string& message) {
@@ -116,7 +118,7 @@ void Agent::answer(const msg::Observation& o, msg::Command& cmd) {
 }
 
 int Agent::run(pb::object law) {
-  if (!session_) throw std::runtime_error("this agent has already run: join again for another run");
+  if (ran_) throw std::runtime_error("this agent has already run: join again for another run");
   if (!PyCallable_Check(law.ptr())) throw pb::type_error("Agent.run: the law must be callable (observation -> velocity)");
   law_ = std::move(law);
   session_->start([this](const msg::Observation& o, msg::Command& cmd) { answer(o, cmd); });
@@ -124,8 +126,11 @@ int Agent::run(pb::object law) {
   {
     pb::gil_scoped_release release;
     status = session_->serve();
-    session_.reset();  // no callback after this: law_ may go
+    // No new answer from here on. The participant stays until herd.end ends the process, or
+    // until this agent is deleted (docs/python.md, "Leaving").
+    session_->leave();
   }
+  ran_ = true;
   return failed_ ? kExitRuntime : status;
 }
 
@@ -193,6 +198,9 @@ void bind_agent(pb::module_& m) {
       .def("run", &Agent::run, pb::arg("law"),
            "Calls law(observation) for every tick until the world ends the run; returns the exit status "
            "(0 run ended, 3 the world vanished or the law raised)");
+  m.def("end_process", [](int status) { herd::end_process(status); }, pb::arg("status"),
+        "Ends the process with `status` at once, its DDS participant not deleted (herd.end flushes "
+        "Python's streams first)");
   m.def("join", [](int id, std::optional<int> domain, std::string run_id, double wait, std::string qos,
                    std::string transport, std::string keys, std::string faults, std::string discovery,
                    std::string static_endpoints, std::string log_level) {

@@ -1,6 +1,7 @@
 // herd-world: loads and validates the scenario, then runs the world over DDS (see world_app.hpp).
 #include "world_app.hpp"
 
+#include "herd/dds/end_process.hpp"
 #include "herd/dds/fault_transport.hpp"
 #include "herd/dds/log.hpp"
 #include "herd/dds/process.hpp"
@@ -122,7 +123,8 @@ int main(int argc, char** argv) {
 
   try {
     world::WorldApp world(std::move(*scenario), std::move(text), options);
-    return world.run();
+    // Every output is written and the end announced twice: the participant stays (end_process).
+    end_process(world.run());
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return kExitRuntime;

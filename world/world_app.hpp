@@ -100,7 +100,7 @@ class WorldApp {
   int finish(const RunEnding& ending);
   int finish_failed(const std::string& reason);
   void announce_end(const RunEnding& ending);
-  void leave_domain();  // closes the participant: the world leaves before its agents
+  void close_run(const RunEnding& ending);  // the end announced again, once acknowledged
   nlohmann::json summary(const RunEnding& ending) const;
   nlohmann::json transport_summary() const;
   nlohmann::json commands_summary() const;

@@ -54,24 +54,34 @@ int WorldApp::finish(const RunEnding& ending) {
   }
   spdlog::info("end: {} after {:.2f} s simulated, {:.2f} s wall; outputs in {}", end.reason, t(),
                (now_ns() - wall_.started_ns) / 1e9, recorder_.dir());
-  // Give the durable end announcement a moment to reach everyone before the participant goes.
-  // Under message loss the repair can take a few heartbeats.
-  writers_.control->raw()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(3, 0));
-  leave_domain();
+  close_run(end);
   return end.exit_code;
 }
 
-// Agents close their participants only once the world's has gone (AgentSession::serve): the
-// world then removes no agent at the end, but each agent removes the world. Dozens of agents
-// removed back to back while their lease timers fire is what aborted Fast DDS 2.9.1's world
-// (PDP.cpp:1140); "left before" counts the participants the world still removed.
-void WorldApp::leave_domain() {
-  const std::size_t before = node_.departures().count();
+// Once every reader has acknowledged the end (the world waits at most 3 s: under message loss the
+// repair can take a few heartbeats), the world announces it once more, and each agent ends on
+// that second RUN_ENDED (AgentSession::serve). Then no process needs DDS any more, and none
+// deletes its participant (end_process in main): every process that hears a participant leave
+// removes it, and in Fast DDS 2.9.1 a removal can race that participant's lease timer and abort
+// (PDP.cpp:1140). Participants that stop are dropped by their lease timers, which race nothing.
+void WorldApp::close_run(const RunEnding& ending) {
   const std::int64_t started = now_ns();
-  node_.close();
-  spdlog::info("left the domain in {:.2f} s, before the agents; participants that left before: {} during the run, "
-               "{} while the world closed",
-               (now_ns() - started) / 1e9, before, node_.departures().count() - before);
+  const bool acknowledged = writers_.control->raw()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(3, 0)) ==
+                            eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+  msg::RunControl c;
+  c.run_id(run_id_);
+  c.state(msg::RUN_ENDED);
+  c.tick(tick());
+  c.reason(ending.reason);
+  c.exit_code(ending.exit_code);
+  const bool written = writers_.control->write(c);
+  spdlog::info("the end was acknowledged by {} in {:.2f} s; {}; ending without deleting the participant "
+               "(participants that left during the run: {})",
+               acknowledged ? "every reader" : "not every reader", (now_ns() - started) / 1e9,
+               written ? "announced again for the agents to end"
+                       : "DDS refused the second announcement (" + writers_.control->last_failure() +
+                             "): the agents end when the world's lease runs out",
+               node_.departures().count());
 }
 
 void WorldApp::announce_end(const RunEnding& ending) {

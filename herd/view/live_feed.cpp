@@ -109,7 +109,9 @@ void LiveFeed::on_control(const msg::RunControl& c) {
   if (c.state() != msg::RUN_ENDED) return;
   std::lock_guard<std::mutex> lock(mutex_);
   if (c.run_id() != run_id_) return;  // an end of a run this viewer never saw
-  newest_.end = nlohmann::json{{"run_id", c.run_id()}, {"reason", c.reason()}, {"exit_code", c.exit_code()}}.dump();
+  std::string end = nlohmann::json{{"run_id", c.run_id()}, {"reason", c.reason()}, {"exit_code", c.exit_code()}}.dump();
+  if (end == newest_.end) return;  // the world announces its end twice (docs/protocol.md)
+  newest_.end = std::move(end);
   ++newest_.end_version;
   changed_.notify_all();
 }

@@ -3,6 +3,7 @@
 
 #include "../paths.hpp"
 
+#include "herd/dds/end_process.hpp"
 #include "herd/dds/log.hpp"
 #include "herd/dds/process.hpp"
 
@@ -40,7 +41,8 @@ int view(const ViewOptions& o) {
   std::unique_ptr<view::Viewer> viewer;
   if (const int bad = view::open_viewer(v, viewer)) return bad;
   wait_for_stop();
-  return 0;
+  // A run it watches goes on: it would remove a participant that left (end_process.hpp).
+  end_process(0);
 }
 
 int check_run_viewer_port(int port) {

@@ -2,7 +2,7 @@
 
     agent = herd.join(id=4, domain=206)          # waits for the world's scenario
     law = make_law(agent.scenario)               # your code: observation -> (vx, vy)
-    sys.exit(agent.run(law))                     # until the world ends the run
+    herd.end(agent.run(law))                     # until the world ends the run
 
 herd.main(make_law) does all three with the command line of herd-sheep (--id, --domain,
 --run-id, ...) and herd's exit statuses.
@@ -28,7 +28,7 @@ def _find_profiles():
 _find_profiles()
 
 from ._herd import (Agent, Control, DdsError, Map, Observation, Phase, Scenario,  # noqa: E402
-                    ScenarioError, astar, join, make_waypoints)
+                    ScenarioError, astar, end_process, join, make_waypoints)
 
 SHEEPDOG = 0  # the sheepdog's id in observations, commands and join()
 
@@ -62,8 +62,9 @@ def join_from(args, agent_id=None):
 
 
 def main(make_law, description, sheep=True, argv=None):
-    """Parses the command line, joins, runs make_law(scenario) and returns herd's exit status:
-    0 the run ended, 2 bad input (options, scenario), 3 runtime failure (DDS, the law raised)."""
+    """Parses the command line, joins, runs make_law(scenario) and ends the process with herd's
+    exit status (end): 0 the run ended, 3 runtime failure (DDS, the law raised). Returns only
+    when it never joined: 2 bad input (options, scenario), 3 runtime failure."""
     args = argument_parser(description, sheep).parse_args(argv)
     name = "sheep-%d" % args.id if sheep else "sheepdog"
     try:
@@ -75,4 +76,13 @@ def main(make_law, description, sheep=True, argv=None):
     except Exception as e:  # DdsError, or the law's own setup failing
         print("%s: %s" % (name, e), file=sys.stderr)
         return EXIT_RUNTIME
-    return agent.run(law)
+    end(agent.run(law))
+
+
+def end(status):
+    """Ends the process with `status` after agent.run, its DDS participant not deleted: every
+    process that hears a participant leave removes it, and in Fast DDS 2.9.1 a removal can race
+    a lease timer and abort that process. Python's streams are flushed; nothing else runs after."""
+    sys.stdout.flush()
+    sys.stderr.flush()
+    end_process(int(status))

@@ -37,12 +37,21 @@ AgentSession::AgentSession(int domain, int agent_id, NodeOptions options)
       });
   node_.reader<msg::RunControlPubSubType>(
       kControlTopic, kDurableReader, [this](msg::RunControl& c, const fdds::SampleInfo& info) {
-        std::lock_guard<std::mutex> lock(mutex_);
-        if (c.state() == msg::RUN_ENDED && c.run_id() == run_id_) {
-          spdlog::info("the world ended the run: {}", c.reason());
-          ending_world_ = info.sample_identity.writer_guid().guidPrefix;
-          ended_ = true;
+        if (c.state() != msg::RUN_ENDED) return;
+        {
+          std::lock_guard<std::mutex> lock(mutex_);
+          if (c.run_id() != run_id_) return;
+          const ParticipantPrefix writer = info.sample_identity.writer_guid().guidPrefix;
+          // The world announces the end a second time once every reader acknowledged the first.
+          if (ended_ && ending_world_ == writer) {
+            closed_ = true;
+          } else {
+            spdlog::info("the world ended the run: {}", c.reason());
+            ending_world_ = writer;
+            ended_ = true;
+          }
         }
+        closed_cv_.notify_all();
       });
 }
 
@@ -229,14 +238,16 @@ int AgentSession::serve() {
   }
   if (const std::uint64_t n = command_writer_->failures())
     spdlog::warn("{} commands were refused by DDS and never sent (not network loss)", n);
-  if (ended_ && !left_ && !stop_requested()) wait_for_world_to_leave();
+  if (ended_ && !left_ && !stop_requested()) wait_for_world_to_close();
   return kExitGoalReached;
 }
 
-// At the end the world leaves first and every agent after it: each agent's Fast DDS then removes
-// one participant, the world's, instead of the world's removing dozens back to back, which in
-// Fast DDS 2.9.1 can race a lease timer against a removal and abort the world (PDP.cpp:1140).
-void AgentSession::wait_for_world_to_leave() {
+// The agent stays until the world has every acknowledgment of the end, which it says with its
+// second RUN_ENDED: an agent gone before its acknowledgment went out would keep the world
+// waiting 3 s for it. It then ends without deleting its participant (end_process), as every
+// process of the run does: a deleted participant is removed by every process that hears it
+// leave, and in Fast DDS 2.9.1 a removal can race a lease timer and abort (PDP.cpp:1140).
+void AgentSession::wait_for_world_to_close() {
   std::optional<ParticipantPrefix> world;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -244,13 +255,23 @@ void AgentSession::wait_for_world_to_leave() {
   }
   if (!world) return;
   const auto since = std::chrono::steady_clock::now();
-  const bool gone = node_.departures().wait_for(*world, kWorldLeaves, [] { return stop_requested(); });
-  const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
-  if (gone)
-    spdlog::info("the world's participant left {:.2f} s after the end announcement: leaving too", waited);
+  const auto waited = [&since] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+  };
+  // A world that deletes its participant, or whose second announcement was lost, is seen to leave.
+  bool closed = false, gone = false;
+  while (!closed && !gone && !stop_requested() && std::chrono::steady_clock::now() - since < kWorldLeaves) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    closed = closed_cv_.wait_for(lock, 20ms, [this] { return closed_; });
+    lock.unlock();
+    gone = !closed && node_.departures().wait_for(*world, 0ms, {});
+  }
+  if (closed)
+    spdlog::info("the world closed the run {:.3f} s after the end announcement: ending", waited());
+  else if (gone)
+    spdlog::info("the world's participant left {:.2f} s after the end announcement: ending", waited());
   else if (!stop_requested())
-    spdlog::warn("the world's participant was still there {:.1f} s after the end announcement: leaving anyway",
-                 waited);
+    spdlog::warn("the world had not closed the run {:.1f} s after the end announcement: ending anyway", waited());
 }
 
 }  // namespace herd::dds

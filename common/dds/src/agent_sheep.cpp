@@ -4,6 +4,7 @@
 #include "agent_cli.hpp"
 #include "herd/dds/agent_session.hpp"
 #include "herd/dds/convert.hpp"
+#include "herd/dds/end_process.hpp"
 #include "herd/dds/fault_transport.hpp"
 #include "herd/dds/log.hpp"
 #include "herd/dds/process.hpp"
@@ -60,7 +61,7 @@ int serve_sheep(const CommonOptions& common, int id, double wait_s, SheepFn law)
   session.start([law, context](const msg::Observation& obs, msg::Command& cmd) {
     cmd.velocity(dds::to_msg(law(dds::sheep_observation(obs), *context)));
   });
-  return session.serve();
+  end_process(session.serve());  // the participant is not deleted (end_process.hpp)
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include "agent_cli.hpp"
 #include "herd/dds/agent_session.hpp"
+#include "herd/dds/end_process.hpp"
 #include "herd/dds/convert.hpp"
 #include "herd/dds/fault_transport.hpp"
 #include "herd/dds/log.hpp"
@@ -97,9 +98,8 @@ int serve_sheepdog(const CommonOptions& common, double wait_s, const SheepdogStr
   // answers with them after.
   auto answer = std::make_shared<DogAnswer>(DogAnswer{scenario, *strategy, status});
   session.start([answer](const msg::Observation& obs, msg::Command& cmd) { (*answer)(obs, cmd); });
-  const int code = session.serve();
-  session.node().close();
-  return code;
+  // The participant is not deleted (end_process): no DDS thread calls the strategy after this.
+  end_process(session.serve());
 }
 
 }  // namespace

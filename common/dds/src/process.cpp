@@ -1,5 +1,6 @@
-// Process plumbing every herd binary shares: exit codes, logging, domain id, signals, clocks.
+// Process plumbing every herd binary shares: exit codes, logging, domain id, signals, clocks, the end.
 #include "herd/dds/process.hpp"
+#include "herd/dds/end_process.hpp"
 
 #include "herd/dds/log.hpp"
 #include "herd/dds/node.hpp"
@@ -8,10 +9,16 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
 
+#include <unistd.h>
+
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <csignal>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <filesystem>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -153,6 +160,50 @@ int exit_status_of(const std::function<int()>& body) {
     spdlog::error("{}", e.what());
     return kExitRuntime;
   }
+}
+
+namespace {
+
+/// The Fast DDS shared-memory files this process owns, from the lock files it holds open in
+/// /dev/shm: a segment's (fastrtps_<16 hex digits>_el, held as long as the segment lives) and
+/// its listening ports' (fastrtps_port<N>_el, one listener each). A port that every participant
+/// of the domain shares (its lock ends in _sl) is not this process's alone and stays.
+std::vector<std::string> own_shm_files() {
+  namespace fs = std::filesystem;
+  const std::string dir = "/dev/shm/", prefix = "fastrtps_", port = "port", suffix = "_el";
+  std::vector<std::string> files;
+  std::error_code ec;
+  for (const fs::directory_entry& fd : fs::directory_iterator("/proc/self/fd", ec)) {
+    std::error_code link;
+    const std::string target = fs::read_symlink(fd.path(), link).string();
+    if (link || target.size() <= dir.size() + prefix.size() + suffix.size() ||
+        target.rfind(dir + prefix, 0) != 0 || target.compare(target.size() - suffix.size(), suffix.size(), suffix) != 0)
+      continue;
+    const std::string name = target.substr(dir.size(), target.size() - dir.size() - suffix.size());
+    const std::string id = name.substr(prefix.size());
+    if (id.size() == 16 && id.find_first_not_of("0123456789abcdef") == std::string::npos) {
+      files.insert(files.end(), {dir + name, target});
+    } else if (id.rfind(port, 0) == 0 && id.size() > port.size() &&
+               id.find_first_not_of("0123456789", port.size()) == std::string::npos) {
+      files.insert(files.end(), {dir + name, target, dir + "sem." + name + "_mutex"});
+    }
+  }
+  return files;
+}
+
+}  // namespace
+
+void end_process(int status) {
+  // Peers that mapped a file keep their mapping; the names go, as Fast DDS removes them when a
+  // participant is deleted.
+  for (const std::string& file : own_shm_files())
+    if (::unlink(file.c_str()) != 0 && errno != ENOENT)
+      spdlog::warn("could not remove the shared-memory file {}: {}", file, std::strerror(errno));
+  // Flushed, not shut down: a DDS thread may still log until _Exit, and spdlog::shutdown() would
+  // take the logger away under it.
+  spdlog::apply_all([](const std::shared_ptr<spdlog::logger>& l) { l->flush(); });
+  std::fflush(nullptr);
+  std::_Exit(status);
 }
 
 }  // namespace herd

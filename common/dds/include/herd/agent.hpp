@@ -39,12 +39,15 @@ SheepContext sheep_context(const Scenario& scenario, int id);
 
 /// A sheep process: parses herd-sheep's flags (--id, --domain, --run-id, --wait, --log-level,
 /// --qos, --transport, --keys, ...), joins the run, answers every observation with `law`, and
-/// returns the exit status for main (0 the run ended, 2 bad input, 3 runtime failure). An empty
-/// `law`: the law the scenario names in herd's registry (what herd-sheep runs).
+/// returns the exit status for main (0 the run ended, 2 bad input, 3 runtime failure). Once it
+/// has served a run it does not return: it ends the process with that status, its participant
+/// not deleted (herd/dds/end_process.hpp says why). An empty `law`: the law the scenario names
+/// in herd's registry (what herd-sheep runs).
 int run_sheep(int argc, char** argv, SheepFn law, const std::string& program = "herd-sheep");
 
 /// A sheepdog process, with herd-sheepdog's flags: `factory` makes the strategy once the
-/// scenario is known (an empty one: the strategy the scenario names in herd's registry).
+/// scenario is known (an empty one: the strategy the scenario names in herd's registry). Ends
+/// the process after a run as run_sheep does.
 int run_sheepdog(int argc, char** argv, SheepdogStrategyFactory factory = {},
                  const std::string& program = "herd-sheepdog");
 

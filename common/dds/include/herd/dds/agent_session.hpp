@@ -59,8 +59,9 @@ class AgentSession {
   /// Says hello until the first observation (again when a new world joins, e.g. one resumed from
   /// its checkpoint), then serves until the world announces the end (0),
   /// a stop signal (0), or the world vanishes (3). Returns the exit status. After the end it
-  /// returns once the world's participant has left (at most kWorldLeaves later): the world
-  /// leaves first.
+  /// returns once the world has closed the run (its second RUN_ENDED, once every reader
+  /// acknowledged the first) or its participant has left, at most kWorldLeaves later. The
+  /// process should then end without deleting the participant (herd/dds/end_process.hpp).
   int serve();
 
   /// Stops answering (no command from now on, not even for an observation being answered) and
@@ -79,16 +80,16 @@ class AgentSession {
   /// worlds announce every second, so one that discovery found a moment later is heard.
   static constexpr std::chrono::milliseconds kRunSettle{1500};
 
-  /// How long an agent waits after the end announcement for the world's participant to leave:
-  /// the world waits up to 3 s for the end's acknowledgments, then closes at once, and a world
-  /// whose leaving goes unheard is dropped when its lease (1.5 s) runs out.
+  /// How long an agent waits after the end announcement for the world to close the run: the
+  /// world waits up to 3 s for the end's acknowledgments, then announces the end again, and a
+  /// world whose second announcement goes unheard is dropped when its lease (1.5 s) runs out.
   static constexpr std::chrono::milliseconds kWorldLeaves{5000};
 
  private:
   void choose_run(std::chrono::steady_clock::time_point deadline);
   void on_observation(const msg::Observation& obs);
   void note_unsent(std::uint64_t tick);
-  void wait_for_world_to_leave();
+  void wait_for_world_to_close();
 
   int agent_id_;
   std::string name_;
@@ -113,6 +114,8 @@ class AgentSession {
   // that said hello for it (world/command_gate.hpp).
   std::atomic<bool> hello_said_{false};
   std::atomic<bool> ended_{false};
+  bool closed_ = false;  // the world's second RUN_ENDED; under mutex_
+  std::condition_variable closed_cv_;
   std::atomic<bool> left_{false};  // leave(): answer nothing more
   std::atomic<bool> rehello_{false};  // a new world matched: say hello again
   std::uint64_t seq_ = 0;
