@@ -29,8 +29,9 @@ Verdict judge_exit(const Child& c, bool planned, bool world_restarts, const std:
   } else if (planned && !exited_cleanly(c.status)) {
     v.note = c.name + " ended as the fault plan says: " + describe_status(c.status);
   } else if (!exited_cleanly(c.status) && announced) {
-    // The run is over and its outputs are the world's: an agent that dies as it leaves (Fast DDS
-    // 2.9.1 can abort while it removes the world's participant) takes nothing from them.
+    // The run is over and its outputs are the world's: an agent killed as it ends (no process
+    // deletes its participant at the end, so Fast DDS's removal race cannot abort one) takes
+    // nothing from them.
     v.after_end = c.name + ": " + describe_status(c.status);
   } else if (!exited_cleanly(c.status)) {
     // Status 0 is an agent that saw the world's end announcement before the world exited.
