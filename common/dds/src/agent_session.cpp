@@ -258,13 +258,16 @@ void AgentSession::wait_for_world_to_close() {
   const auto waited = [&since] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
   };
-  // A world that deletes its participant, or whose second announcement was lost, is seen to leave.
+  // A world that deletes its participant, or whose second announcement was lost, is seen to leave;
+  // one already noted as gone before the end (its lease ran out at startup, then it was found
+  // again) says nothing: Departures keeps every participant that ever left.
+  const bool gone_before = node_.departures().wait_for(*world, 0ms, {});
   bool closed = false, gone = false;
   while (!closed && !gone && !stop_requested() && std::chrono::steady_clock::now() - since < kWorldLeaves) {
     std::unique_lock<std::mutex> lock(mutex_);
     closed = closed_cv_.wait_for(lock, 20ms, [this] { return closed_; });
     lock.unlock();
-    gone = !closed && node_.departures().wait_for(*world, 0ms, {});
+    gone = !closed && !gone_before && node_.departures().wait_for(*world, 0ms, {});
   }
   if (closed)
     spdlog::info("the world closed the run {:.3f} s after the end announcement: ending", waited());
