@@ -32,8 +32,9 @@ Verdict judge_exit(const Child& c, bool planned, bool world_restarts, const std:
   } else if (planned && !exited_cleanly(c.status)) {
     v.note = c.name + " ended as the fault plan says: " + describe_status(c);
   } else if (!exited_cleanly(c.status) && announced) {
-    // The run is over and its outputs are the world's: an agent that dies as it leaves (Fast DDS
-    // 2.9.1 can abort while it removes the world's participant) takes nothing from them.
+    // The run is over and its outputs are the world's: an agent killed as it ends (no process
+    // deletes its participant at the end, so Fast DDS's removal race cannot abort one) takes
+    // nothing from them.
     v.after_end = c.name + ": " + describe_status(c);
   } else if (!announced) {
     // Before the end, any status: the world goes on without it (it marks it lost), and the run's
@@ -47,11 +48,24 @@ Verdict judge_exit(const Child& c, bool planned, bool world_restarts, const std:
 
 namespace {
 
+/// The world's end as herd run has heard it when `c` ended. An agent ends on the world's second
+/// end announcement, which the world sends once herd run's reader acknowledged the first: an
+/// agent's clean exit before herd run has taken the first is given a second for it, so that a
+/// slow listener never makes an agent that saw the end count as one that ended early.
+std::optional<AnnouncedEnd> end_when(const Child& c, const RunAnnouncements& world) {
+  std::optional<AnnouncedEnd> end = world.ended();
+  for (int k = 0; !end && c.name != "world" && exited_cleanly(c.status) && k < 50; ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    end = world.ended();
+  }
+  return end;
+}
+
 /// One pass over the children that ended; true when the loop is over.
 bool judge_ended(Supervisor& sup, FaultScheduler* faults, const RunAnnouncements& world, Outcome& out) {
   for (const Child& c : sup.reap()) {
     const bool planned = faults && faults->planned_death(c.name);
-    const Verdict v = judge_exit(c, planned, faults != nullptr, world.ended());
+    const Verdict v = judge_exit(c, planned, faults != nullptr, end_when(c, world));
     if (!v.note.empty()) spdlog::info("{}", v.note);
     if (!v.ended_early.empty()) {
       if (v.failure.empty())
@@ -99,6 +113,7 @@ Outcome monitor(Supervisor& sup, FaultScheduler* faults, const RunAnnouncements&
     std::this_thread::sleep_for(std::chrono::milliseconds(faults_ahead ? 1 : 20));
   }
   if (!out.failure.empty()) out.code = kExitRuntime;
+  if (const auto ended = world.ended()) out.end_heard_ns = ended->heard_ns;
   return out;
 }
 

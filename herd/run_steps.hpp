@@ -124,6 +124,7 @@ struct Outcome {
   /// Agents that ended, with any status, before the world announced the end (and not by the
   /// fault plan): "sheep-2: exit status 0".
   std::vector<std::string> ended_early;
+  std::int64_t end_heard_ns = 0;  ///< when herd run heard the world's end announcement; 0: never
 };
 
 /// What one ended child means for the run. `planned`: the fault plan ended it. `announced`: the
