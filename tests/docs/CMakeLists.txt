@@ -16,11 +16,15 @@ add_test(NAME docs_reference
                  --root ${PROJECT_SOURCE_DIR} --keys $<TARGET_FILE:herd_doc_keys> ${HERD_DOC_BINARIES})
 set_tests_properties(docs_reference PROPERTIES LABELS docs TIMEOUT 60)
 
-# Every function of the processes' libraries (world/, herd/) stays under 80 lines, signature to
-# closing brace; the script checks its own parser on a sample first.
+# Every C++, Python and JavaScript function of the project stays within 80 lines: every source
+# directory, tests included (the IDL's generated code lives in the build directory, not here).
+# The script checks its own parsers on samples first, each with a too-long function.
+set(HERD_SOURCE_DIRS agents bench common docker examples experiments herd idl python scripts
+    sheepdog tests world)
+list(TRANSFORM HERD_SOURCE_DIRS PREPEND ${PROJECT_SOURCE_DIR}/)
 add_test(NAME function_lengths
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/function_lengths.py --self-test --max 80
-                 ${PROJECT_SOURCE_DIR}/world ${PROJECT_SOURCE_DIR}/herd)
+                 ${HERD_SOURCE_DIRS})
 set_tests_properties(function_lengths PROPERTIES LABELS docs TIMEOUT 60)
 
 # summary.json's and plan.json's keys from two real runs of open_field (in-process, and over DDS

@@ -1,18 +1,33 @@
 #!/usr/bin/env python3
-"""The length of every C++ function in some directories, from its signature to its closing brace.
+"""The length of every C++, Python and JavaScript function in some directories.
 
 Prints the functions longer than --max lines (file:line, name, length) and exits 1 when there
-are any, 0 otherwise; --all prints every function. The parser knows C++ well enough for this
+are any, 0 otherwise; --all prints every function; a file that does not parse is bad input
+(exit 2). node_modules directories are skipped.
+
+C++ (.cpp .hpp .h .cc): from the signature to the closing brace, functions outside another
+function (a lambda counts within its function). The parser knows C++ well enough for this
 project's code: comments, strings and character literals are skipped, braces are counted per
 scope (namespace, class, function, block), and a constructor's member initialisers in braces
 belong to its signature.
+
+Python (.py): every def, methods and nested defs too, from its def line to the last line of its
+body (Python's own parser; decorators, trailing comments and blank lines do not count). A nested
+def counts within its parent and again on its own.
+
+JavaScript (.js .mjs): every function with a brace body (function declarations and
+expressions, class and object methods, arrow functions with braces), nested ones too, from the
+line of its parameters to its closing brace. Comments, strings, template literal text and
+regular expression literals are blanked before braces are counted; the code inside a template's
+${...} is kept.
 """
 import argparse
+import ast
 import pathlib
 import re
 import sys
 
-SOURCE_SUFFIXES = {".cpp", ".hpp", ".h", ".cc"}
+CPP_SUFFIXES = {".cpp", ".hpp", ".h", ".cc"}
 TYPE_HEAD = re.compile(r"\b(class|struct|union|enum|namespace)\b[^()]*$")
 FUNCTION_TAIL = re.compile(r"(\)|\bconst|\boverride|\bfinal|\bnoexcept|\bmutable|->\s*[\w:<>,\s*&]+)\s*$")
 
@@ -96,6 +111,202 @@ def functions(text):
     return found
 
 
+JS_SUFFIXES = {".js", ".mjs"}
+PY_SUFFIXES = {".py"}
+JS_KEYWORDS_BEFORE_PAREN = {"if", "for", "while", "switch", "catch", "with", "return", "typeof", "await", "in", "of"}
+# After one of these a "/" starts a regular expression, after anything else it divides.
+JS_REGEX_AFTER = set("(,=:[!&|?{};+-*%<>~^")
+JS_REGEX_AFTER_WORDS = {"return", "typeof", "case", "do", "else", "in", "of", "new", "delete", "void", "throw", "yield", "await"}
+
+
+def blank(s):
+    """s with every character but a line break turned into a space."""
+    return re.sub(r"[^\n]", " ", s)
+
+
+def js_regex_allowed(out):
+    """Whether a "/" after the code in out starts a regular expression literal."""
+    prev = "".join(out[-64:]).rstrip()
+    if not prev:
+        return True
+    if prev[-1] in JS_REGEX_AFTER:
+        return True
+    m = re.search(r"[A-Za-z_$][\w$]*$", prev)
+    return bool(m) and m.group(0) in JS_REGEX_AFTER_WORDS
+
+
+def js_skip_quoted(text, i, quote):
+    """The index after the string literal opened at i by quote."""
+    j, n = i + 1, len(text)
+    while j < n and text[j] != quote and text[j] != "\n":
+        j += 2 if text[j] == "\\" else 1
+    return min(j + 1, n)
+
+
+def js_skip_regex(text, i):
+    """The index after the regular expression literal (and its flags) opened at i."""
+    j, n, in_class = i + 1, len(text), False
+    while j < n and text[j] != "\n":
+        c = text[j]
+        if c == "\\":
+            j += 2
+            continue
+        if c == "[":
+            in_class = True
+        elif c == "]":
+            in_class = False
+        elif c == "/" and not in_class:
+            j += 1
+            break
+        j += 1
+    while j < n and (text[j].isalnum() or text[j] == "_"):
+        j += 1
+    return min(j, n)
+
+
+def strip_js(text):
+    """The JavaScript text with comments, strings, template text and regex literals blanked.
+
+    The code inside a template literal's ${...} is kept (it may hold functions); line breaks
+    are kept everywhere so line numbers stay right.
+    """
+    out, i, n = [], 0, len(text)
+    braces = []  # per open brace in code: "code", or "template" for a ${ of a template literal
+    in_template = False
+    while i < n:
+        c = text[i]
+        if in_template:
+            if c == "\\":
+                out.append(blank(text[i:i + 2]))
+                i += 2
+            elif c == "`":
+                out.append(" ")
+                in_template, i = False, i + 1
+            elif text.startswith("${", i):
+                out.append("  ")
+                braces.append("template")
+                in_template, i = False, i + 2
+            else:
+                out.append(blank(c))
+                i += 1
+        elif text.startswith("//", i):
+            j = text.find("\n", i)
+            j = n if j < 0 else j
+            out.append(" " * (j - i))
+            i = j
+        elif text.startswith("/*", i):
+            j = text.find("*/", i + 2)
+            j = n if j < 0 else j + 2
+            out.append(blank(text[i:j]))
+            i = j
+        elif c in "\"'":
+            j = js_skip_quoted(text, i, c)
+            out.append(blank(text[i:j]))
+            i = j
+        elif c == "`":
+            out.append(" ")
+            in_template, i = True, i + 1
+        elif c == "/" and js_regex_allowed(out):
+            j = js_skip_regex(text, i)
+            out.append(blank(text[i:j]))
+            i = j
+        elif c == "{":
+            braces.append("code")
+            out.append(c)
+            i += 1
+        elif c == "}" and braces and braces[-1] == "template":
+            braces.pop()
+            out.append(" ")
+            in_template, i = True, i + 1
+        else:
+            if c == "}" and braces:
+                braces.pop()
+            out.append(c)
+            i += 1
+    return "".join(out)
+
+
+def js_open_paren(code, close):
+    """The index of the "(" that matches the ")" at close, or -1."""
+    depth = 0
+    for k in range(close, -1, -1):
+        if code[k] == ")":
+            depth += 1
+        elif code[k] == "(":
+            depth -= 1
+            if depth == 0:
+                return k
+    return -1
+
+
+def js_function_name(code, brace):
+    """The name of the function whose body opens at brace, or None when the brace opens none."""
+    before = code[:brace].rstrip()
+    if before.endswith("=>"):
+        params = before[:-2].rstrip()
+        if params.endswith(")"):
+            open_paren = js_open_paren(params, len(params) - 1)
+            params = params[:open_paren] if open_paren >= 0 else ""
+        else:
+            params = re.sub(r"[A-Za-z_$][\w$]*$", "", params)
+        m = re.search(r"([A-Za-z_$][\w$.]*)\s*[:=]\s*(async\s*)?$", params.rstrip())
+        return m.group(1) if m else "<arrow>"
+    if not before.endswith(")"):
+        return None
+    open_paren = js_open_paren(before, len(before) - 1)
+    if open_paren < 0:
+        return None
+    head = before[:open_paren].rstrip()
+    m = re.search(r"\bfunction\b\s*\*?\s*([A-Za-z_$][\w$]*)?$", head)
+    if m:
+        if m.group(1):
+            return m.group(1)
+        named = re.search(r"([A-Za-z_$][\w$.]*)\s*[:=]\s*(async\s+)?function\b\s*\*?$", head)
+        return named.group(1) if named else "<function>"
+    m = re.search(r"(?:^|[\s{};,*])([A-Za-z_$][\w$]*|\[[^\]]*\])$", head)
+    if m and m.group(1) not in JS_KEYWORDS_BEFORE_PAREN and m.group(1) != "function":
+        return m.group(1)  # a method of a class or an object literal
+    return None
+
+
+def js_functions(text):
+    """(name, first line, last line) of every JavaScript function with a brace body, nested ones too.
+
+    A function starts on the line of its name or parameters and ends at its closing brace.
+    """
+    code = strip_js(text)
+    opened, found, line = [], [], 1
+    for k, c in enumerate(code):
+        if c == "\n":
+            line += 1
+        elif c == "{":
+            name = js_function_name(code, k)
+            first = None
+            if name is not None:
+                before = code[:k].rstrip()
+                start = js_open_paren(before, len(before) - 1) if before.endswith(")") else len(before) - 1
+                # the line of the signature: where the statement holding the parameters starts
+                first = line - code.count("\n", max(start, 0), k)
+            opened.append((name, first))
+        elif c == "}" and opened:
+            name, first = opened.pop()
+            if name is not None:
+                found.append((name, first, line))
+    return sorted(found, key=lambda f: f[1])
+
+
+def py_functions(text, path="<sample>"):
+    """(name, def line, last line of the body) of every Python def, methods and nested ones too.
+
+    A nested def counts within its parent and again on its own.
+    """
+    found = []
+    for node in ast.walk(ast.parse(text, filename=str(path))):
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+            found.append((node.name, node.lineno, node.end_lineno))
+    return sorted(found, key=lambda f: f[1])
+
+
 SAMPLE = """// a sample
 namespace x {
 struct S {
@@ -109,21 +320,110 @@ int long_one() {
 }  // namespace x
 """
 
+PY_SAMPLE = '''"""a sample: "def not_a_function():" in a docstring"""
+import functools
+
+
+@functools.cache
+def short(a):
+    """{ def fake(): }"""
+    return a
+
+
+class C:
+    def method(self):
+        def nested():
+            return 1
+
+        return nested()
+
+    async def later(self):
+        pass
+
+
+def long_one():
+''' + "    x = 1\n" * 80 + '''    # a comment after the body does not count
+
+'''
+
+JS_SAMPLE = r"""// a sample: function fake() { in a comment
+/* function fake2() { */
+import x from './x.mjs';
+
+function short(a) {
+  const s = "}{" + '{' + `${a ? '}' : `{${a}`}}` + /[{}]\/}/g.source;
+  return s.length / 2 / 1;
+}
+
+const arrow = async (a, b) => {
+  if (a) { return b; }
+  for (const k of [1, 2]) { a += k; }
+  return a;
+};
+
+class K extends Object {
+  constructor(v) {
+    super();
+    this.v = { a: 1, b: [2] };
+  }
+  static make() { return new K(1); }
+  get value() { return this.v; }
+}
+
+const obj = {
+  method(y) { return y; },
+  prop: function (z) { return z; },
+};
+
+[1, 2].map((v) => {
+  return v;
+});
+
+function long_one() {
+""" + "  x();\n" * 80 + """}
+"""
+
 
 def self_test():
-    """The parser on a sample it must get right; 0 when it does."""
-    got = [(name, last - first + 1) for name, first, last in functions(SAMPLE)]
-    want = [("f", 1), ("S::S", 3), ("long_one", 82)]
-    if got != want:
-        print(f"function_lengths: self-test: found {got}, expected {want}", file=sys.stderr)
-        return 1
-    return 0
+    """The parsers on samples they must get right, each with a too-long function; 0 when they do."""
+    cases = [
+        ("C++", functions(SAMPLE), [("f", 1), ("S::S", 3), ("long_one", 82)]),
+        ("Python", py_functions(PY_SAMPLE),
+         [("short", 3), ("method", 5), ("nested", 2), ("later", 2), ("long_one", 81)]),
+        ("JavaScript", js_functions(JS_SAMPLE),
+         [("short", 4), ("arrow", 5), ("constructor", 4), ("make", 1), ("value", 1), ("method", 1),
+          ("prop", 1), ("<arrow>", 3), ("long_one", 82)]),
+    ]
+    failed = 0
+    for language, found, want in cases:
+        got = [(name, last - first + 1) for name, first, last in found]
+        if got != want:
+            print(f"function_lengths: self-test ({language}): found {got}, expected {want}", file=sys.stderr)
+            failed = 1
+    return failed
+
+
+def file_functions(path):
+    """(name, first line, last line) of the functions of the source file at path, by its language."""
+    text = path.read_text(encoding="utf-8", errors="replace")
+    if path.suffix in PY_SUFFIXES:
+        return py_functions(text, path)
+    if path.suffix in JS_SUFFIXES:
+        return js_functions(text)
+    return functions(text)
+
+
+def source_files(d):
+    """The C++, Python and JavaScript files under d, outside node_modules, sorted."""
+    suffixes = CPP_SUFFIXES | PY_SUFFIXES | JS_SUFFIXES
+    return sorted(p for p in d.rglob("*")
+                  if p.suffix in suffixes and p.is_file() and "node_modules" not in p.parts)
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("dirs", nargs="*", type=pathlib.Path)
-    parser.add_argument("--self-test", action="store_true", help="check the parser on a sample, then the dirs")
+    parser.add_argument("--self-test", action="store_true", help="check the parsers on samples, then the dirs")
     parser.add_argument("--max", type=int, default=80, help="the longest a function may be, in lines")
     parser.add_argument("--all", action="store_true", help="print every function, not only the long ones")
     args = parser.parse_args()
@@ -134,8 +434,13 @@ def main():
         if not d.is_dir():
             print(f"function_lengths: {d}: no such directory", file=sys.stderr)
             return 2
-        for path in sorted(p for p in d.rglob("*") if p.suffix in SOURCE_SUFFIXES and p.is_file()):
-            for name, first, last in functions(path.read_text(encoding="utf-8", errors="replace")):
+        for path in source_files(d):
+            try:
+                found = file_functions(path)
+            except SyntaxError as e:
+                print(f"function_lengths: {path}:{e.lineno}: not valid Python: {e.msg}", file=sys.stderr)
+                return 2
+            for name, first, last in found:
                 length = last - first + 1
                 if length > args.max:
                     long_ones += 1
