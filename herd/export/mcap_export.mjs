@@ -181,24 +181,18 @@ function flat(prefix, value, out) {
   return out;
 }
 
-async function main() {
-  const a = args(process.argv);
-  let run;
+async function read_run(path) {
   try {
-    run = JSON.parse(await readFile(a.in, "utf8"));
+    return JSON.parse(await readFile(path, "utf8"));
   } catch (e) {
-    fail(`${a.in}: ${e.message}`);
+    fail(`${path}: ${e.message}`);
   }
-  const tr = run.trajectory;
-  const n = tr.t.length;
-  const dt = n > 1 ? tr.t[1] - tr.t[0] : 0.01;
-  const rows = sampled_rows(n, dt, a.rate);
-  const edges = run.plan.edges;
-  const changes = lost_at(run.events);
-  const goal = run.plan.goal;
-  const latency = new Map(run.latency.tick.map((tick, k) => [tick, k]));
+}
 
-  const handle = await open(a.out, "w");
+/// An MCAP writer on path with every channel registered, and add(channel, t, message) numbering
+/// each channel's messages from 1.
+async function open_writer(path) {
+  const handle = await open(path, "w");
   const writer = new McapWriter({ writable: new FileHandleWritable(handle), useStatistics: true, useChunks: true,
                                   useChunkIndex: true, useMessageIndex: true, useSummaryOffsets: true });
   await writer.start({ profile: "", library: "herd mcap_export (@mcap/core)" });
@@ -222,49 +216,88 @@ async function main() {
     seq.set(channelId, sequence);
     await writer.addMessage({ channelId, sequence, logTime: ns(t), publishTime: ns(t), data: json(message) });
   };
+  return { handle, writer, ch, add };
+}
 
-  await add(ch.map, tr.t[0], { deletions: [], entities: [map_entity(run.plan)] });
+function log_message(e) {
+  return { timestamp: stamp(e.t), level: level_of(e.text), message: e.text, name: "world", file: "events.log", line: e.line };
+}
+
+function metrics_message(tr, r, goal) {
+  const t = tr.t[r];
+  const [cx, cy] = tr.c_F[r];
+  return {
+    timestamp: stamp(t), tick: r, t, distortion: tr.distortion[r], c_F_to_goal_m: Math.hypot(cx - goal[0], cy - goal[1]),
+    phase: tr.phase[r], pushing: tr.phase[r] === "pushing" ? 1 : 0, waypoint: tr.waypoint[r],
+  };
+}
+
+/// The command links over the ticks after previous up to r: latency.csv's rows summed.
+function links_message(L, latency, previous, r, t) {
+  let answered = 0, late = 0, lost = 0, rtt_max = 0, rtt_sum = 0;
+  for (let tick = previous + 1; tick <= r; ++tick) {
+    const k = latency.get(tick);
+    if (k === undefined) continue;
+    answered += L.answered[k]; late += L.late[k]; lost += L.lost[k];
+    rtt_max = Math.max(rtt_max, L.rtt_max_us[k]);
+    rtt_sum += L.rtt_mean_us[k] * (L.answered[k] + L.late[k]);
+  }
+  const total = answered + late + lost;
+  return {
+    timestamp: stamp(t), tick: r, rtt_max_us: rtt_max, rtt_mean_us: answered + late ? rtt_sum / (answered + late) : 0,
+    commands_answered: answered, commands_late: late, commands_lost: lost, loss_ratio: total ? lost / total : 0,
+  };
+}
+
+/// Every sampled row's messages, with the foxglove.Log lines in time order among the samples so
+/// the file stays sorted by log time.
+async function write_samples(out, run, rows, { edges, changes, goal, latency }) {
+  const { ch, add } = out;
+  const tr = run.trajectory;
+  const n = tr.t.length;
   const log = run.events.map((e, k) => ({ t: e.t, text: e.text, line: k + 1 })).sort((x, y) => x.t - y.t);
   let next_log = 0;
   let previous = -1;
   let next_track = tr.t[0];
   for (const r of rows) {
     const t = tr.t[r];
-    // foxglove.Log lines in time order among the samples, so the file stays sorted by log time
     while (next_log < log.length && log[next_log].t <= t) {
       const e = log[next_log++];
-      await add(ch.events, e.t, { timestamp: stamp(e.t), level: level_of(e.text), message: e.text, name: "world", file: "events.log", line: e.line });
+      await add(ch.events, e.t, log_message(e));
     }
     await add(ch.formation, t, { deletions: [], entities: [formation_entity(run, r, edges, changes)] });
     if (t >= next_track - 1e-9 || r === n - 1) {
       await add(ch.tracks, t, { deletions: [], entities: [tracks_entity(tr, r)] });
       next_track = t + 1 / TRACK_HZ;
     }
-    const [cx, cy] = tr.c_F[r];
-    await add(ch.metrics, t, {
-      timestamp: stamp(t), tick: r, t, distortion: tr.distortion[r], c_F_to_goal_m: Math.hypot(cx - goal[0], cy - goal[1]),
-      phase: tr.phase[r], pushing: tr.phase[r] === "pushing" ? 1 : 0, waypoint: tr.waypoint[r],
-    });
-    let answered = 0, late = 0, lost = 0, rtt_max = 0, rtt_sum = 0;
-    for (let tick = previous + 1; tick <= r; ++tick) {
-      const k = latency.get(tick);
-      if (k === undefined) continue;
-      const L = run.latency;
-      answered += L.answered[k]; late += L.late[k]; lost += L.lost[k];
-      rtt_max = Math.max(rtt_max, L.rtt_max_us[k]);
-      rtt_sum += L.rtt_mean_us[k] * (L.answered[k] + L.late[k]);
-    }
-    const total = answered + late + lost;
-    await add(ch.links, t, {
-      timestamp: stamp(t), tick: r, rtt_max_us: rtt_max, rtt_mean_us: answered + late ? rtt_sum / (answered + late) : 0,
-      commands_answered: answered, commands_late: late, commands_lost: lost, loss_ratio: total ? lost / total : 0,
-    });
+    await add(ch.metrics, t, metrics_message(tr, r, goal));
+    await add(ch.links, t, links_message(run.latency, latency, previous, r, t));
     previous = r;
   }
   while (next_log < log.length) {
     const e = log[next_log++];
-    await add(ch.events, e.t, { timestamp: stamp(e.t), level: level_of(e.text), message: e.text, name: "world", file: "events.log", line: e.line });
+    await add(ch.events, e.t, log_message(e));
   }
+}
+
+async function main() {
+  const a = args(process.argv);
+  const run = await read_run(a.in);
+  const tr = run.trajectory;
+  const n = tr.t.length;
+  const dt = n > 1 ? tr.t[1] - tr.t[0] : 0.01;
+  const rows = sampled_rows(n, dt, a.rate);
+  const index = {  // before the output opens, so a run missing one of these leaves no file
+    edges: run.plan.edges,
+    changes: lost_at(run.events),
+    goal: run.plan.goal,
+    latency: new Map(run.latency.tick.map((tick, k) => [tick, k])),
+  };
+
+  const out = await open_writer(a.out);
+  const { writer, handle } = out;
+  await out.add(out.ch.map, tr.t[0], { deletions: [], entities: [map_entity(run.plan)] });
+  await write_samples(out, run, rows, index);
   if (run.summary) await writer.addMetadata({ name: "summary", metadata: flat("", run.summary, new Map()) });
   await writer.addMetadata({ name: "run", metadata: new Map([["dir", run.dir], ["rate_hz", String(a.rate)], ["scenario", String(run.plan.scenario ?? "")]]) });
   await writer.end();
