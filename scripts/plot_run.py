@@ -294,17 +294,9 @@ def make_title(scenario, summary):
     return "%s: %s" % (scenario, ", ".join(parts)) if parts else scenario
 
 
-def plot(plan, traj, summary, edges, out_path):
+def _draw_margins_and_obstacles(ax, plan):
     ax_x, ax_y, ax_l, ax_w = plan["arena"]
     eps = plan["eps"]
-
-    fig, ax = plt.subplots(figsize=(7, 7), dpi=120)
-    ax.set_xlim(ax_x, ax_x + ax_l)
-    ax.set_ylim(ax_y, ax_y + ax_w)
-    ax.set_aspect("equal", adjustable="box")
-    for s in ax.spines.values():
-        s.set_linewidth(0.8)
-
     # eps margins: arena band (clipped to the arena by the axes) + grown
     # obstacles, all opaque so overlaps do not darken.
     grey = dict(facecolor=MARGIN_GREY, edgecolor="none", zorder=1)
@@ -320,7 +312,9 @@ def plot(plan, traj, summary, edges, out_path):
         ax.add_patch(Rectangle((ox, oy), ol, ow, facecolor="black",
                                edgecolor="none", zorder=2))
 
-    # plan: A* path and waypoints
+
+def _draw_plan(ax, plan):
+    """The A* path and the waypoints."""
     if plan["path"]:
         p = np.asarray(plan["path"])
         ax.plot(p[:, 0], p[:, 1], linestyle=(0, (4, 3)), linewidth=1.0,
@@ -331,14 +325,18 @@ def plot(plan, traj, summary, edges, out_path):
                 markerfacecolor="none", markeredgecolor="black",
                 markeredgewidth=1.0, zorder=6)
 
-    # tracks
+
+def _draw_tracks(ax, traj):
+    """The sheepdog's and c_F's tracks."""
     dog = _subsample(traj["dog"])
     ax.plot(dog[:, 0], dog[:, 1], color=DOG_COLOUR, linewidth=0.7,
             alpha=0.85, zorder=4)
     cf = _subsample(traj["cf"])
     ax.plot(cf[:, 0], cf[:, 1], color="black", linewidth=1.4, zorder=5)
 
-    # formation and sheepdog at a few instants
+
+def _draw_snapshots(ax, traj, edges):
+    """The formation and the sheepdog at a few instants."""
     sheep = traj["sheep"]
     span = float(traj["t"][-1] - traj["t"][0])
     tfmt = "t=%.0f s" if span >= 10 else ("t=%.1f s" if span >= 1
@@ -362,6 +360,8 @@ def plot(plan, traj, summary, edges, out_path):
                 marker="D", markersize=4.5, color=DOG_COLOUR,
                 markeredgecolor="white", markeredgewidth=0.4, zorder=8)
 
+
+def _draw_start_and_goal(ax, plan):
     sx, sy = plan["start"]
     gx, gy = plan["goal"]
     ax.plot(sx, sy, linestyle="none", marker="^", markersize=10,
@@ -371,11 +371,9 @@ def plot(plan, traj, summary, edges, out_path):
             color="#d62728", markeredgecolor="black", markeredgewidth=0.6,
             zorder=5.5)
 
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
-    scenario = plan["scenario"] or (summary or {}).get("scenario") or "run"
-    ax.set_title(make_title(scenario, summary), fontsize=11)
 
+def _legend_handles(plan, traj):
+    eps = plan["eps"]
     n_snap = len(snapshot_indices(traj["t"]))
     handles = []
     if plan["obstacles"]:
@@ -414,7 +412,31 @@ def plot(plan, traj, summary, edges, out_path):
                color="#d62728", markeredgecolor="black",
                markeredgewidth=0.6, label="goal"),
     ]
-    ax.legend(handles=handles, loc="upper center",
+    return handles
+
+
+def plot(plan, traj, summary, edges, out_path):
+    ax_x, ax_y, ax_l, ax_w = plan["arena"]
+
+    fig, ax = plt.subplots(figsize=(7, 7), dpi=120)
+    ax.set_xlim(ax_x, ax_x + ax_l)
+    ax.set_ylim(ax_y, ax_y + ax_w)
+    ax.set_aspect("equal", adjustable="box")
+    for s in ax.spines.values():
+        s.set_linewidth(0.8)
+
+    _draw_margins_and_obstacles(ax, plan)
+    _draw_plan(ax, plan)
+    _draw_tracks(ax, traj)
+    _draw_snapshots(ax, traj, edges)
+    _draw_start_and_goal(ax, plan)
+
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    scenario = plan["scenario"] or (summary or {}).get("scenario") or "run"
+    ax.set_title(make_title(scenario, summary), fontsize=11)
+
+    ax.legend(handles=_legend_handles(plan, traj), loc="upper center",
               bbox_to_anchor=(0.5, -0.09), ncol=4, fontsize=8,
               frameon=False, handlelength=2.2, columnspacing=1.2)
 
