@@ -135,25 +135,108 @@ int run_pong(int domain, const Options& o) {
 }
 
 // ---------------------------------------------------------------------------------------------
-int run_ping(int domain, const Options& o) {
-  hdds::Node node(domain, "herd-pingpong-ping");
+using CommandWriter = hdds::Writer<herd::msg::Command>;
+
+/// The echo ping's main thread waits for, filled in by the reader's listener.
+struct EchoSlot {
   std::mutex mutex;
   std::condition_variable cv;
-  std::uint64_t awaited = 0;   // tick of the echo the main thread waits for
+  std::uint64_t awaited = 0;  // tick of the echo the main thread waits for
   bool arrived = false;
   std::int64_t rtt_ns = 0, turnaround_ns = 0, arrived_ns = 0;
+};
 
+/// The measured pings' times, in microseconds, and the resends.
+struct PingSamples {
+  std::vector<double> rtt_us, wake_us, turnaround_us, write_us;
+  std::uint64_t resends = 0, lost_measured = 0;
+};
+
+/// Ping k, resent until its echo comes back; false (after logging why) when none comes in time.
+bool ping_once(CommandWriter& writer, EchoSlot& slot, herd::msg::Command& ping, int k, const Options& o,
+               PingSamples& s) {
+  const auto echo_timeout = std::chrono::milliseconds(long(std::min(o.timeout_s, 1.0) * 1000));
+  {
+    std::lock_guard<std::mutex> lock(slot.mutex);
+    slot.awaited = static_cast<std::uint64_t>(k);
+    slot.arrived = false;
+  }
+  ping.tick(k);
+  ping.seq(k);
+  // The first pings may precede the moment pong's writer matched us (the two directions are
+  // discovered separately, and the topics are volatile): resend until the echo comes back.
+  bool ok = false;
+  for (int attempt = 0; !ok && !herd::stop_requested(); ++attempt) {
+    const std::int64_t sent = now_ns();
+    ping.world_sent_ns(sent);
+    if (!writer.write(ping)) spdlog::warn("DDS refused a ping ({})", writer.last_failure());
+    const std::int64_t written = now_ns();
+    std::unique_lock<std::mutex> lock(slot.mutex);
+    ok = slot.cv.wait_for(lock, echo_timeout, [&] { return slot.arrived; });
+    if (ok) {
+      const std::int64_t woke = now_ns();
+      if (k >= o.warmup && attempt == 0) {
+        s.rtt_us.push_back(slot.rtt_ns / 1e3);
+        s.wake_us.push_back((woke - slot.arrived_ns) / 1e3);
+        s.turnaround_us.push_back(slot.turnaround_ns / 1e3);
+        s.write_us.push_back((written - sent) / 1e3);
+      } else if (k >= o.warmup) {
+        ++s.lost_measured;  // a measured ping that needed a resend: its round trip is not kept
+      }
+    } else {
+      ++s.resends;
+      if ((attempt + 1) * echo_timeout.count() > o.timeout_s * 1000) {
+        spdlog::error("no echo of ping {} within {:.0f} s", k, o.timeout_s);
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+/// Tell pong to leave; a few times, and wait for the acknowledgement (reliable writer).
+void say_goodbye(CommandWriter& writer) {
+  herd::msg::Command bye;
+  bye.tick(kDoneTick);
+  for (int i = 0; i < 3; ++i)
+    if (!writer.write(bye)) spdlog::warn("DDS refused the goodbye ({})", writer.last_failure());
+  writer.raw()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
+}
+
+nlohmann::json ping_report(const PingSamples& s, double wall_s, int domain, const Options& o) {
+  nlohmann::json out = stats_us(s.rtt_us);
+  out["warmup"] = o.warmup;
+  out["resends"] = s.resends;
+  out["measured_pings_resent"] = s.lost_measured;
+  out["wall_time_s"] = wall_s;
+  out["domain"] = domain;
+  out["topic"] = kPingTopic + " -> " + kPongTopic;
+  out["profiles"] = "reliable." + hdds::kObservationWriter + " / reliable." + hdds::kCommandWriter;
+  out["type"] = "herd::msg::Command";
+  out["note"] = "rtt stamped in ping's DDS listener (as the world stamps commands); "
+                "wake = listener notify -> ping main thread running; "
+                "pong_turnaround = pong take -> echo write (pong clock); "
+                "write = DataWriter::write() call on ping";
+  out["wake"] = stats_us(s.wake_us);
+  out["pong_turnaround"] = stats_us(s.turnaround_us);
+  out["write"] = stats_us(s.write_us);
+  return out;
+}
+
+int run_ping(int domain, const Options& o) {
+  hdds::Node node(domain, "herd-pingpong-ping");
+  EchoSlot slot;
   auto& writer = node.writer<herd::msg::CommandPubSubType>(kPingTopic, node.per_tick(hdds::kObservationWriter));
   auto& reader = node.reader<herd::msg::CommandPubSubType>(
       kPongTopic, node.per_tick(hdds::kCommandReader), [&](herd::msg::Command& in, const hdds::fdds::SampleInfo&) {
         const std::int64_t received = now_ns();
-        std::lock_guard<std::mutex> lock(mutex);
-        if (in.tick() != awaited || arrived) return;  // a stale echo of a resent ping
-        arrived = true;
-        arrived_ns = received;
-        rtt_ns = received - in.world_sent_ns();
-        turnaround_ns = in.agent_sent_ns() - in.agent_recv_ns();
-        cv.notify_one();
+        std::lock_guard<std::mutex> lock(slot.mutex);
+        if (in.tick() != slot.awaited || slot.arrived) return;  // a stale echo of a resent ping
+        slot.arrived = true;
+        slot.arrived_ns = received;
+        slot.rtt_ns = received - in.world_sent_ns();
+        slot.turnaround_ns = in.agent_sent_ns() - in.agent_recv_ns();
+        slot.cv.notify_one();
       });
 
   const auto match_timeout = std::chrono::milliseconds(long(o.match_timeout_s * 1000));
@@ -164,82 +247,23 @@ int run_ping(int domain, const Options& o) {
   }
   spdlog::info("matched both ways on domain {}; {} warm-up + {} samples", domain, o.warmup, o.samples);
 
-  std::vector<double> rtt_us, wake_us, turnaround_us, write_us;
-  rtt_us.reserve(o.samples);
-  write_us.reserve(o.samples);
-  wake_us.reserve(o.samples);
-  turnaround_us.reserve(o.samples);
-  std::uint64_t resends = 0, lost_measured = 0;
+  PingSamples samples;
+  samples.rtt_us.reserve(o.samples);
+  samples.write_us.reserve(o.samples);
+  samples.wake_us.reserve(o.samples);
+  samples.turnaround_us.reserve(o.samples);
   herd::msg::Command ping;
   ping.run_id("bench");
-  const auto echo_timeout = std::chrono::milliseconds(long(std::min(o.timeout_s, 1.0) * 1000));
   const std::int64_t t_start = now_ns();
   const int total = o.warmup + o.samples;
-  for (int k = 0; k < total && !herd::stop_requested(); ++k) {
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      awaited = static_cast<std::uint64_t>(k);
-      arrived = false;
-    }
-    ping.tick(k);
-    ping.seq(k);
-    // The first pings may precede the moment pong's writer matched us (the two directions are
-    // discovered separately, and the topics are volatile): resend until the echo comes back.
-    bool ok = false;
-    for (int attempt = 0; !ok && !herd::stop_requested(); ++attempt) {
-      const std::int64_t sent = now_ns();
-      ping.world_sent_ns(sent);
-      if (!writer.write(ping)) spdlog::warn("DDS refused a ping ({})", writer.last_failure());
-      const std::int64_t written = now_ns();
-      std::unique_lock<std::mutex> lock(mutex);
-      ok = cv.wait_for(lock, echo_timeout, [&] { return arrived; });
-      if (ok) {
-        const std::int64_t woke = now_ns();
-        if (k >= o.warmup && attempt == 0) {
-          rtt_us.push_back(rtt_ns / 1e3);
-          wake_us.push_back((woke - arrived_ns) / 1e3);
-          turnaround_us.push_back(turnaround_ns / 1e3);
-          write_us.push_back((written - sent) / 1e3);
-        } else if (k >= o.warmup) {
-          ++lost_measured;  // a measured ping that needed a resend: its round trip is not kept
-        }
-      } else {
-        ++resends;
-        if ((attempt + 1) * echo_timeout.count() > o.timeout_s * 1000) {
-          spdlog::error("no echo of ping {} within {:.0f} s", k, o.timeout_s);
-          return herd::kExitRuntime;
-        }
-      }
-    }
-  }
+  for (int k = 0; k < total && !herd::stop_requested(); ++k)
+    if (!ping_once(writer, slot, ping, k, o, samples)) return herd::kExitRuntime;
   const double wall_s = (now_ns() - t_start) / 1e9;
 
-  // Tell pong to leave; a few times, and wait for the acknowledgement (reliable writer).
-  herd::msg::Command bye;
-  bye.tick(kDoneTick);
-  for (int i = 0; i < 3; ++i)
-    if (!writer.write(bye)) spdlog::warn("DDS refused the goodbye ({})", writer.last_failure());
-  writer.raw()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
-
-  nlohmann::json out = stats_us(rtt_us);
-  out["warmup"] = o.warmup;
-  out["resends"] = resends;
-  out["measured_pings_resent"] = lost_measured;
-  out["wall_time_s"] = wall_s;
-  out["domain"] = domain;
-  out["topic"] = kPingTopic + " -> " + kPongTopic;
-  out["profiles"] = "reliable." + hdds::kObservationWriter + " / reliable." + hdds::kCommandWriter;
-  out["type"] = "herd::msg::Command";
-  out["note"] = "rtt stamped in ping's DDS listener (as the world stamps commands); "
-                "wake = listener notify -> ping main thread running; "
-                "pong_turnaround = pong take -> echo write (pong clock); "
-                "write = DataWriter::write() call on ping";
-  out["wake"] = stats_us(wake_us);
-  out["pong_turnaround"] = stats_us(turnaround_us);
-  out["write"] = stats_us(write_us);
-  std::cout << out.dump() << std::endl;
+  say_goodbye(writer);
+  std::cout << ping_report(samples, wall_s, domain, o).dump() << std::endl;
   if (herd::stop_requested()) return herd::kExitRuntime;
-  return rtt_us.empty() ? herd::kExitRuntime : herd::kExitGoalReached;
+  return samples.rtt_us.empty() ? herd::kExitRuntime : herd::kExitGoalReached;
 }
 
 }  // namespace

@@ -192,14 +192,18 @@ json to_json(const Checkpoint& c) {
           {"resumes", c.resumes}};
 }
 
-Checkpoint checkpoint_from_json(const json& j, const std::string& source, int agents) {
-  const Node root(j, "", source);
+namespace {
+
+void check_format(const json& j, const Node& root) {
   if (!j.is_object()) root.fail("not a checkpoint: the top level is not an object");
   if (root.at("format").text() != kFormat) root.at("format").fail(std::string("must be \"") + kFormat + "\"");
   if (root.at("version").integer() != Checkpoint::kVersion)
     root.at("version").fail("version " + std::to_string(root.at("version").integer()) + " is not this herd's (" +
                             std::to_string(Checkpoint::kVersion) + ")");
-  Checkpoint c;
+}
+
+/// The run's identity, the tick, every body's position and velocity, and the sheepdog's state.
+void read_state(const Node& root, int agents, Checkpoint& c) {
   c.scenario = root.at("scenario").text();
   c.scenario_hash = root.at("scenario_hash").count();
   c.run_id = root.at("run_id").text();
@@ -220,21 +224,24 @@ Checkpoint checkpoint_from_json(const json& j, const std::string& source, int ag
   c.waypoint = dog.at("waypoint").count();
   if (!StateDigest::parse(root.at("state_digest").text(), c.state_digest))
     root.at("state_digest").fail("must be 16 lower-case hex digits");
-  const Node m = root.at("metrics");
-  RunMetrics::State& s = c.metrics;
+}
+
+void read_metrics(const Node& m, std::size_t bodies, RunMetrics::State& s) {
   s.max_distortion = m.at("max_distortion").number();
   s.distortion_sum = m.at("distortion_sum").number();
   s.distortion_now = m.at("distortion_now").number();
   s.samples = m.at("samples").count();
   const Node contacts = m.at("contacts");
-  for (std::size_t id = 0; id < c.positions.size(); ++id) s.contacts[int(id)] = contacts.at(std::to_string(id)).count();
+  for (std::size_t id = 0; id < bodies; ++id) s.contacts[int(id)] = contacts.at(std::to_string(id)).count();
   s.min_clearance = m.at("min_clearance_m").number_or_inf();
   s.min_sheep_distance = m.at("min_sheep_distance_m").number_or_inf();
   s.cf_travel = m.at("cf_travel_m").number();
   s.dog_travel = m.at("dog_travel_m").number();
   s.last_cf = m.at("last_cf").point();
   s.last_dog = m.at("last_dog").point();
-  const Node list = root.at("agents");
+}
+
+void read_agents(const Node& list, Checkpoint& c) {
   if (list.size() != c.positions.size())
     list.fail(std::to_string(list.size()) + " agents for " + std::to_string(c.positions.size()) + " bodies");
   for (std::size_t k = 0; k < list.size(); ++k) {
@@ -250,7 +257,9 @@ Checkpoint checkpoint_from_json(const json& j, const std::string& source, int ag
     c.claims_refused.push_back(a.at("claims_refused").count());
     c.ledger.agents.push_back(ag);
   }
-  const Node pending = root.at("pending");
+}
+
+void read_pending(const Node& pending, Checkpoint& c) {
   for (std::size_t k = 0; k < pending.size(); ++k) {
     const Node p = pending.at(k);
     if (p.size() != 2) p.fail("must be [tick, agent]");
@@ -258,7 +267,10 @@ Checkpoint checkpoint_from_json(const json& j, const std::string& source, int ag
     if (agent >= c.positions.size()) p.fail("agent " + std::to_string(agent) + " does not exist");
     c.ledger.pending.emplace_back(p.at(std::size_t{0}).count(), int(agent));
   }
-  c.ledger.lost_commands = root.at("lost_commands").count();
+}
+
+/// The fault windows, the deadline's window, the overruns, the output sizes and the wall clock.
+void read_bookkeeping(const Node& root, Checkpoint& c) {
   const Node windows = root.at("fault_windows");
   for (std::size_t k = 0; k < windows.size(); ++k) {
     const Node w = windows.at(k);
@@ -280,6 +292,21 @@ Checkpoint checkpoint_from_json(const json& j, const std::string& source, int ag
   c.ticking_s = wall.at("ticking_s").number();
   c.startup_s = wall.at("startup_s").number();
   c.written_unix_ms = wall.at("written_unix_ms").integer();
+}
+
+}  // namespace
+
+// Read in the order to_json writes, so the first bad field is the one reported.
+Checkpoint checkpoint_from_json(const json& j, const std::string& source, int agents) {
+  const Node root(j, "", source);
+  check_format(j, root);
+  Checkpoint c;
+  read_state(root, agents, c);
+  read_metrics(root.at("metrics"), c.positions.size(), c.metrics);
+  read_agents(root.at("agents"), c);
+  read_pending(root.at("pending"), c);
+  c.ledger.lost_commands = root.at("lost_commands").count();
+  read_bookkeeping(root, c);
   c.resumes = int(root.at("resumes").count());
   return c;
 }

@@ -26,6 +26,7 @@ import ast
 import pathlib
 import re
 import sys
+import tempfile
 
 CPP_SUFFIXES = {".cpp", ".hpp", ".h", ".cc"}
 TYPE_HEAD = re.compile(r"\b(class|struct|union|enum|namespace)\b[^()]*$")
@@ -351,12 +352,15 @@ JS_SAMPLE = r"""// a sample: function fake() { in a comment
 import x from './x.mjs';
 
 function short(a) {
+  // } a closing brace in a comment
   const s = "}{" + '{' + `${a ? '}' : `{${a}`}}` + /[{}]\/}/g.source;
+  const t = `} ${a} {{ function fake3() {` + `${"}"}`;
   return s.length / 2 / 1;
 }
 
 const arrow = async (a, b) => {
   if (a) { return b; }
+  /* } */ a = a / 2; /* { */
   for (const k of [1, 2]) { a += k; }
   return a;
 };
@@ -391,7 +395,7 @@ def self_test():
         ("Python", py_functions(PY_SAMPLE),
          [("short", 3), ("method", 5), ("nested", 2), ("later", 2), ("long_one", 81)]),
         ("JavaScript", js_functions(JS_SAMPLE),
-         [("short", 4), ("arrow", 5), ("constructor", 4), ("make", 1), ("value", 1), ("method", 1),
+         [("short", 6), ("arrow", 6), ("constructor", 4), ("make", 1), ("value", 1), ("method", 1),
           ("prop", 1), ("<arrow>", 3), ("long_one", 82)]),
     ]
     failed = 0
@@ -420,6 +424,38 @@ def source_files(d):
                   if p.suffix in suffixes and p.is_file() and "node_modules" not in p.parts)
 
 
+def report(paths, longest, every=False):
+    """The lines to print for the files at paths, and how many functions are longer than longest.
+
+    Raises SyntaxError for a Python file that does not parse.
+    """
+    lines, long_ones = [], 0
+    for path in paths:
+        for name, first, last in file_functions(path):
+            length = last - first + 1
+            if length > longest:
+                long_ones += 1
+            if length > longest or every:
+                lines.append(f"{path}:{first}: {name} {length} lines")
+    return lines, long_ones
+
+
+def self_test_report():
+    """The samples written to files and scanned as the dirs are: each too-long one reported; 0 when so."""
+    with tempfile.TemporaryDirectory() as d:
+        paths = []
+        for name, text in (("sample.cpp", SAMPLE), ("sample.py", PY_SAMPLE), ("sample.mjs", JS_SAMPLE)):
+            paths.append(pathlib.Path(d) / name)
+            paths[-1].write_text(text, encoding="utf-8")
+        lines, long_ones = report(source_files(pathlib.Path(d)), 80)
+        got = [line[len(d) + 1:] for line in lines]
+    want = ["sample.cpp:9: long_one 82 lines", "sample.mjs:37: long_one 82 lines", "sample.py:22: long_one 81 lines"]
+    if got != want or long_ones != 3:
+        print(f"function_lengths: self-test (report): printed {got}, expected {want}", file=sys.stderr)
+        return 1
+    return 0
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("dirs", nargs="*", type=pathlib.Path)
@@ -427,25 +463,21 @@ def main():
     parser.add_argument("--max", type=int, default=80, help="the longest a function may be, in lines")
     parser.add_argument("--all", action="store_true", help="print every function, not only the long ones")
     args = parser.parse_args()
-    if args.self_test and self_test():
+    if args.self_test and (self_test() or self_test_report()):
         return 1
     long_ones = 0
     for d in args.dirs:
         if not d.is_dir():
             print(f"function_lengths: {d}: no such directory", file=sys.stderr)
             return 2
-        for path in source_files(d):
-            try:
-                found = file_functions(path)
-            except SyntaxError as e:
-                print(f"function_lengths: {path}:{e.lineno}: not valid Python: {e.msg}", file=sys.stderr)
-                return 2
-            for name, first, last in found:
-                length = last - first + 1
-                if length > args.max:
-                    long_ones += 1
-                if length > args.max or args.all:
-                    print(f"{path}:{first}: {name} {length} lines")
+        try:
+            lines, n = report(source_files(d), args.max, args.all)
+        except SyntaxError as e:
+            print(f"function_lengths: {e.filename}:{e.lineno}: not valid Python: {e.msg}", file=sys.stderr)
+            return 2
+        long_ones += n
+        for line in lines:
+            print(line)
     if long_ones:
         print(f"function_lengths: {long_ones} function(s) longer than {args.max} lines", file=sys.stderr)
     return 1 if long_ones else 0
