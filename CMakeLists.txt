@@ -24,6 +24,7 @@ if(HERD_WITH_DDS)
 endif()
 
 add_compile_options(-Wall -Wextra)
+include(cmake/sanitize.cmake)  # -DHERD_SANITIZE=address,undefined or thread
 include(cmake/precompiled_headers.cmake)
 
 add_subdirectory(common)     # herd_core (no DDS) and herd_dds (the shared DDS glue)

@@ -27,7 +27,7 @@ target_include_directories(herd_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/common/
 target_compile_definitions(herd_unit_tests PRIVATE
   HERD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   HERD_TEST_RESOURCES="${CMAKE_CURRENT_SOURCE_DIR}/resources")
-gtest_discover_tests(herd_unit_tests DISCOVERY_TIMEOUT 30)
+gtest_discover_tests(herd_unit_tests DISCOVERY_TIMEOUT 30 PROPERTIES LABELS unit)
 
 add_subdirectory(docs)  # docs/ against the code (label docs)
 

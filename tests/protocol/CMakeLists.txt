@@ -10,4 +10,4 @@ target_compile_definitions(herd_protocol_tests PRIVATE
 add_dependencies(herd_protocol_tests herd herd-world herd-sheep herd-sheepdog herd-rogue-agent)
 # Domains 150-154, shared with the --external and SDK tests: one at a time.
 gtest_discover_tests(herd_protocol_tests DISCOVERY_TIMEOUT 30
-                     PROPERTIES TIMEOUT 300 LABELS integration RUN_SERIAL TRUE)
+                     PROPERTIES TIMEOUT 300 LABELS "integration;protocol" RUN_SERIAL TRUE)
