@@ -1,7 +1,7 @@
 // Node, Writer and Reader (common/dds node.hpp) over real Fast DDS in one process: callbacks in
 // place before a reader exists, no participant left behind by a failed constructor, refused
 // writes counted apart from sent ones, the unicast star, the shared-memory writer profiles,
-// departures. Domains 170-172, 183, 55, 76.
+// departures, a close Fast DDS refuses. Domains 170-172, 178, 183, 55, 76.
 #include "herd/dds/node.hpp"
 #include "herd/dds/discovery_server.hpp"
 #include "herd/dds/topics.hpp"
@@ -9,6 +9,7 @@
 
 #include "herdPubSubTypes.h"
 
+#include <fastdds/dds/core/LoanableSequence.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastrtps/attributes/PublisherAttributes.h>
@@ -16,10 +17,12 @@
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 
 #include <gtest/gtest.h>
+#include <spdlog/sinks/ringbuffer_sink.h>
 
 #include <atomic>
 #include <cstdlib>
 #include <thread>
+#include <type_traits>
 
 namespace herd::dds {
 namespace {
@@ -68,6 +71,49 @@ TEST_F(NodeTest, AMatchCallbackGivenToReaderSeesTheMatchMadeAsTheReaderIsCreated
         if (change > 0) ++matches;
       });
   EXPECT_TRUE(eventually([&] { return matches.load() >= 1; })) << "the reader's first match went unseen";
+}
+
+template <class R, class = void>
+struct AssignableOnMatched : std::false_type {};
+template <class R>
+struct AssignableOnMatched<R, std::void_t<decltype(std::declval<R&>().on_matched = {})>> : std::true_type {};
+
+// A match callback assigned after the reader exists races the DDS thread that calls it: the
+// only way in is Node::reader's argument.
+TEST_F(NodeTest, AReaderTakesItsMatchCallbackOnlyAsItIsMade) {
+  EXPECT_FALSE(AssignableOnMatched<Reader<msg::Clock>>::value) << "Reader::on_matched can be assigned after creation";
+}
+
+// A reader with a sample on loan cannot be deleted: close() says so, in its result and in the
+// log, keeps the participant, and deletes it once the loan is back. Domain 178.
+TEST_F(NodeTest, ACloseThatDdsRefusesIsReportedAndTriedAgain) {
+  auto sink = std::make_shared<spdlog::sinks::ringbuffer_sink_mt>(32);
+  const auto previous = spdlog::default_logger();
+  spdlog::set_default_logger(std::make_shared<spdlog::logger>("test", sink));
+  Node node(178, "herd-test-close");
+  auto& writer = node.writer<msg::ClockPubSubType>(kClockTopic, kClockWriter);
+  fdds::DataReaderQos rq;
+  rq.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  fdds::DataReader* raw = node.participant()
+                              ->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT)
+                              ->create_datareader(writer.raw()->get_topic(), rq);
+  ASSERT_NE(raw, nullptr);
+  ASSERT_TRUE(writer.matched().wait_for(1, 3s));
+  ASSERT_TRUE(writer.write(msg::Clock()));
+  ASSERT_TRUE(raw->wait_for_unread_message(eprosima::fastrtps::Duration_t(3, 0)));
+  fdds::LoanableSequence<msg::Clock> data;
+  fdds::SampleInfoSeq infos;
+  ASSERT_EQ(raw->take(data, infos), eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
+  EXPECT_FALSE(node.close()) << "a refused delete was reported as a close";
+  EXPECT_NE(fdds::DomainParticipantFactory::get_instance()->lookup_participant(178), nullptr);
+  bool logged = false;
+  for (const std::string& line : sink->last_formatted()) logged = logged || line.find("failed") != std::string::npos;
+  spdlog::set_default_logger(previous);
+  EXPECT_TRUE(logged) << "the refused delete went unlogged";
+  ASSERT_EQ(raw->return_loan(data, infos), eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
+  EXPECT_TRUE(node.close());
+  EXPECT_EQ(fdds::DomainParticipantFactory::get_instance()->lookup_participant(178), nullptr)
+      << "the participant stayed after the loan was back and close() was called again";
 }
 
 // The star: a participant told the hub's address finds the hub's participant by unicast; one

@@ -328,15 +328,40 @@ void disable_statistics_writers(fdds::DomainParticipant* participant) {
 
 }  // namespace
 
-void Node::close() {
-  if (!participant_) return;
+bool Node::close() {
+  if (!participant_) return true;
+  const std::string name = participant_->get_qos().name().to_string();
+  disable_statistics_writers(participant_);
+  if (const ReturnCode_t rc = participant_->delete_contained_entities(); rc != ReturnCode_t::RETCODE_OK) {
+    // A reader with samples still on loan, say. The entities stay, with no listener of ours.
+    spdlog::error("DDS participant {}: deleting its writers and readers failed ({}); it stays, its listeners "
+                  "detached", name, return_code_name(rc()));
+    detach_listeners();
+    return false;
+  }
   publisher_ = nullptr;
   subscriber_ = nullptr;
   topics_.clear();
-  disable_statistics_writers(participant_);
-  participant_->delete_contained_entities();
-  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  writers_.clear();
+  readers_.clear();
+  if (const ReturnCode_t rc = fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+      rc != ReturnCode_t::RETCODE_OK) {
+    spdlog::error("DDS participant {}: deleting it failed ({}); it stays, its listener detached", name,
+                  return_code_name(rc()));
+    participant_->set_listener(nullptr);
+    return false;
+  }
   participant_ = nullptr;
+  return true;
+}
+
+void Node::detach_listeners() {
+  // Only what the participant still holds: a failure half-way may have deleted some entities.
+  for (const auto& [w, handle] : writers_)
+    if (participant_->contains_entity(handle)) w->set_listener(nullptr);
+  for (const auto& [r, handle] : readers_)
+    if (participant_->contains_entity(handle)) r->set_listener(nullptr);
+  participant_->set_listener(nullptr);
 }
 
 fdds::Topic* Node::topic(const std::string& name, fdds::TypeSupport type) {

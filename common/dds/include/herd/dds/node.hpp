@@ -28,6 +28,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace herd::dds {
@@ -139,19 +140,18 @@ class Reader : public fdds::DataReaderListener {
     if (on_matched) on_matched(s.current_count, s.current_count_change);
   }
 
-  using MatchCallback = std::function<void(int current, int change)>;
   /// Runs on a DDS thread when a writer matches (change > 0) or leaves (change < 0): a writer
-  /// leaves when its participant closes or its participant lease runs out. Pass it to
-  /// Node::reader: the reader is enabled as it is made, and a DDS thread may call this while an
-  /// assignment after creation is still writing it (and a match made meanwhile goes unseen).
-  /// Assigning it after creation is kept for old callers only.
-  MatchCallback on_matched;
+  /// leaves when its participant closes or its participant lease runs out.
+  using MatchCallback = std::function<void(int current, int change)>;
 
  private:
   using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
   friend class Node;
   fdds::DataReader* reader_ = nullptr;
   Callback callback_;
+  // Given to Node::reader only, never assigned later: the reader is enabled as it is made, and a
+  // DDS thread may call this while an assignment after creation is still writing it.
+  MatchCallback on_matched;
   T sample_;
   MatchCounter matched_;
 };
@@ -198,9 +198,11 @@ class Node {
   std::string per_tick(const std::string& kind) const { return options_.qos + "." + kind; }
   ~Node();
   /// Deletes the participant and everything in it; no listener runs after it returns. An owner
-  /// whose listeners reach into its other members calls it first in its destructor, since those
-  /// members die before a Node declared ahead of them. Idempotent.
-  void close();
+  /// whose listeners reach into its other members declares its Node after them (it dies first),
+  /// or calls close() first in its destructor. Idempotent. False, logged as an error, when Fast
+  /// DDS refused to delete the participant's entities or the participant: its listeners are then
+  /// detached and the participant stays, and a later close() tries again.
+  bool close();
   Node(const Node&) = delete;
   Node& operator=(const Node&) = delete;
 
@@ -208,13 +210,14 @@ class Node {
   Writer<typename PubSubType::type>& writer(const std::string& topic, const std::string& profile) {
     auto w = std::make_unique<Writer<typename PubSubType::type>>();
     w->writer_ = make_writer(topic_for<PubSubType>(topic), profile, w.get());
+    writers_.emplace_back(w->writer_, w->writer_->get_instance_handle());
     auto& ref = *w;
     listeners_.push_back(std::move(w));
     return ref;
   }
 
   /// `callback` runs on a DDS thread for every valid sample, `on_matched` (optional) on every
-  /// match and unmatch (Reader::on_matched); both are in place before the reader exists.
+  /// match and unmatch (Reader::MatchCallback); both are in place before the reader exists.
   template <class PubSubType>
   Reader<typename PubSubType::type>& reader(
       const std::string& topic, const std::string& profile,
@@ -224,6 +227,7 @@ class Node {
     r->callback_ = std::move(callback);
     r->on_matched = std::move(on_matched);
     r->reader_ = make_reader(topic_for<PubSubType>(topic), profile, r.get());
+    readers_.emplace_back(r->reader_, r->reader_->get_instance_handle());
     auto& ref = *r;
     listeners_.push_back(std::move(r));
     return ref;
@@ -260,7 +264,11 @@ class Node {
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;
   std::map<std::string, fdds::Topic*> topics_;
+  void detach_listeners();  // after a failed close(): no listener of ours is called any more
   std::vector<std::shared_ptr<void>> listeners_;
+  // The entities of listeners_ and their handles, to detach them (a handle outlives its entity).
+  std::vector<std::pair<fdds::DataWriter*, fdds::InstanceHandle_t>> writers_;
+  std::vector<std::pair<fdds::DataReader*, fdds::InstanceHandle_t>> readers_;
 };
 
 }  // namespace herd::dds
