@@ -8,30 +8,31 @@
 
 namespace herd::world {
 
-RunGuard::RunGuard(dds::Node& node, std::string run_id) : run_id_(std::move(run_id)) {
+RunGuard::RunGuard(dds::Node& node, std::string run_id) {
   reader_ = &node.reader<msg::ScenarioAnnouncementPubSubType>(
-      dds::kScenarioTopic, dds::kDurableReader, [this](msg::ScenarioAnnouncement& a, const dds::fdds::SampleInfo& info) {
-        if (a.run_id() == run_id_) return;
-        std::lock_guard<std::mutex> lock(mutex_);
-        if (rival_) return;
-        rival_ = "another run (id " + a.run_id() + ", scenario from " + a.source() +
-                 ") is announcing on this domain; exiting instead of serving both";
-        rival_participant_ = info.sample_identity.writer_guid().guidPrefix;
+      dds::kScenarioTopic, dds::kDurableReader,
+      [seen = seen_, run_id = std::move(run_id)](msg::ScenarioAnnouncement& a, const dds::fdds::SampleInfo& info) {
+        if (a.run_id() == run_id) return;
+        std::lock_guard<std::mutex> lock(seen->mutex);
+        if (seen->rival) return;
+        seen->rival = "another run (id " + a.run_id() + ", scenario from " + a.source() +
+                      ") is announcing on this domain; exiting instead of serving both";
+        seen->participant = info.sample_identity.writer_guid().guidPrefix;
       });
 }
 
 std::optional<std::string> RunGuard::rival() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  return rival_;
+  std::lock_guard<std::mutex> lock(seen_->mutex);
+  return seen_->rival;
 }
 
 bool RunGuard::tell_rival(dds::Writer<msg::ScenarioAnnouncement>& announcer, std::chrono::milliseconds timeout) const {
   using Clock = std::chrono::steady_clock;
   dds::ParticipantPrefix rival;
   {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (!rival_) return true;
-    rival = rival_participant_;
+    std::lock_guard<std::mutex> lock(seen_->mutex);
+    if (!seen_->rival) return true;
+    rival = seen_->participant;
   }
   const auto deadline = Clock::now() + timeout;
   while (Clock::now() < deadline) {

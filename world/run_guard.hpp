@@ -7,6 +7,7 @@
 #include "herdPubSubTypes.h"
 
 #include <chrono>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -30,11 +31,15 @@ class RunGuard {
   bool tell_rival(dds::Writer<msg::ScenarioAnnouncement>& announcer, std::chrono::milliseconds timeout) const;
 
  private:
-  const std::string run_id_;
+  // What the reader's callback writes, owned by the callback as well: a guard may die before the
+  // node it listens on has closed (WorldApp declares it after its node).
+  struct Seen {
+    std::mutex mutex;
+    std::optional<std::string> rival;
+    dds::ParticipantPrefix participant;
+  };
+  std::shared_ptr<Seen> seen_ = std::make_shared<Seen>();
   dds::Reader<msg::ScenarioAnnouncement>* reader_ = nullptr;
-  mutable std::mutex mutex_;
-  std::optional<std::string> rival_;
-  dds::ParticipantPrefix rival_participant_;
 };
 
 }  // namespace herd::world

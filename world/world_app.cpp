@@ -64,9 +64,9 @@ WorldApp::WorldApp(Scenario scenario, std::string scenario_text, WorldOptions op
       options_(std::move(options)),
       run_id_(options_.run_id.empty() ? new_run_id() : options_.run_id),
       agents_(static_cast<int>(scenario_.formation.ids.size()) + 1),
-      node_(options_.domain, "herd-world", as_world(options_.node)),
       inbox_(agents_),
       gate_(agents_, options_.node.keys.empty()),
+      node_(options_.domain, "herd-world", as_world(options_.node)),
       guard_(node_, run_id_),
       recorder_(options_.resume ? RunRecorder(options_.out_dir, offsets_of(*options_.resume))
                                 : RunRecorder(options_.out_dir, scenario_)),

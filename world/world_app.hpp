@@ -47,7 +47,7 @@ struct WorldOptions {
 class WorldApp {
  public:
   WorldApp(Scenario scenario, std::string scenario_text, WorldOptions options);
-  ~WorldApp() { node_.close(); }  // DDS callbacks reach the inbox and the notices below node_
+  ~WorldApp() { node_.close(); }  // the world leaves the domain before the rest goes
   /// Runs to the end; returns the exit status (0 goal, 1 not reached/stalled, 3 runtime failure).
   int run();
 
@@ -129,11 +129,14 @@ class WorldApp {
   WorldOptions options_;
   std::string run_id_;
   int agents_;  // sheep + sheepdog; agent id k is index k (0 = sheepdog)
-  dds::Node node_;
+  // What the DDS callbacks reach (open_endpoints) is declared before node_, so that it outlives
+  // the participant also when the constructor throws (a resume that fails): members die in
+  // reverse order, and node_'s destructor closes it, which no listener outlasts.
   Inbox inbox_;
   CommandGate gate_;
-  RunGuard guard_;
   Notices notices_;
+  dds::Node node_;
+  RunGuard guard_;  // its reader's callback owns what it writes
   Notices::Batch told_;  // taken from notices_, not yet handled
   struct Writers {
     dds::Writer<msg::ScenarioAnnouncement>* scenario = nullptr;

@@ -4,6 +4,7 @@ add_executable(herd_dds_tests
   test_node.cpp
   test_keystore.cpp
   test_static_endpoints.cpp
+  test_fault_transport.cpp
 )
 target_link_libraries(herd_dds_tests PRIVATE herd_dds tinyxml2 GTest::gtest_main)
 target_compile_definitions(herd_dds_tests PRIVATE
@@ -14,3 +15,18 @@ gtest_discover_tests(herd_dds_tests TEST_PREFIX "dds." DISCOVERY_TIMEOUT 30 PROP
 # star of large runs matches every endpoint from that file.
 gtest_discover_tests(herd_dds_tests TEST_PREFIX "scale." TEST_FILTER "StaticEndpoints.*:-*ParticipantsMatch*"
                      DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120 LABELS scale)
+
+# A world whose constructor throws while another process floods its readers (label dds; meant
+# for the ASan build, scripts/sanitize.sh). Domain 177.
+add_executable(herd-test-hello-flood hello_flood.cpp)
+target_link_libraries(herd-test-hello-flood PRIVATE herd_dds)
+add_executable(herd_world_lifetime_tests test_world_lifetime.cpp)
+target_link_libraries(herd_world_lifetime_tests PRIVATE herd_world GTest::gtest_main)
+target_compile_definitions(herd_world_lifetime_tests PRIVATE
+  HERD_PROFILES_FILE="${CMAKE_BINARY_DIR}/share/herd/herd_profiles.xml"
+  HERD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  HERD_TEST_RUNS="${CMAKE_BINARY_DIR}/test-runs/dds"
+  HERD_HELLO_FLOOD="$<TARGET_FILE:herd-test-hello-flood>")
+add_dependencies(herd_world_lifetime_tests herd-test-hello-flood)
+gtest_discover_tests(herd_world_lifetime_tests TEST_PREFIX "dds." DISCOVERY_TIMEOUT 30
+                     PROPERTIES TIMEOUT 180 LABELS dds)

@@ -24,8 +24,8 @@ NodeOptions named(NodeOptions options, const std::string& process) {
 AgentSession::AgentSession(int domain, int agent_id, NodeOptions options)
     : agent_id_(agent_id),
       name_(agent_name(agent_id)),
-      node_(domain, "herd-" + name_, named(std::move(options), agent_name(agent_id))),
-      domain_(domain) {
+      domain_(domain),
+      node_(domain, "herd-" + name_, named(std::move(options), agent_name(agent_id))) {
   scenario_reader_ = &node_.reader<msg::ScenarioAnnouncementPubSubType>(
       kScenarioTopic, kDurableReader, [this](msg::ScenarioAnnouncement& a, const fdds::SampleInfo&) {
         {

@@ -32,7 +32,6 @@ class AgentSession {
   using Answer = std::function<void(const msg::Observation& observation, msg::Command& command)>;
 
   AgentSession(int domain, int agent_id, NodeOptions options = {});
-  ~AgentSession() { node_.close(); }  // DDS callbacks reach the members declared after node_
 
   /// Serve only the run with this id (herd run passes it with --run-id): announcements of any
   /// other run are ignored. Call before wait_for_scenario.
@@ -92,7 +91,6 @@ class AgentSession {
 
   int agent_id_;
   std::string name_;
-  Node node_;
   std::mutex mutex_;
   std::condition_variable announced_;  // a hundred agents polling cost a loaded machine its discovery
   std::optional<msg::ScenarioAnnouncement> announcement_;
@@ -119,6 +117,9 @@ class AgentSession {
   std::uint64_t observations_received_ = 0;
   std::uint64_t observations_lost_ = 0;
   std::uint64_t last_observation_seq_ = 0;
+  // Last, so that it dies first: its destructor closes the participant, which no listener
+  // outlasts, before any member the callbacks reach dies, also when the constructor throws.
+  Node node_;
 };
 
 }  // namespace herd::dds
