@@ -9,10 +9,12 @@
 #include <fastdds/rtps/transport/ChainingTransport.h>
 #include <fastdds/rtps/transport/TransportReceiverInterface.h>
 
+#include <algorithm>
 #include <csignal>
 #include <condition_variable>
 #include <cstring>
 #include <mutex>
+#include <optional>
 #include <queue>
 #include <thread>
 #include <vector>
@@ -94,16 +96,31 @@ class FaultTransport : public fdrtps::ChainingTransport {
 
   fdrtps::TransportDescriptorInterface* get_configuration() override { return &descriptor_; }
 
+  bool OpenInputChannel(const frtps::Locator_t& loc, fdrtps::TransportReceiverInterface* receiver,
+                        uint32_t max_message_size) override {
+    {
+      std::lock_guard<std::mutex> lock(queue_mutex_);
+      closed_.erase(std::remove_if(closed_.begin(), closed_.end(),
+                                   [&](const frtps::Locator_t& c) { return DoInputLocatorsMatch(c, loc); }),
+                    closed_.end());
+    }
+    return fdrtps::ChainingTransport::OpenInputChannel(loc, receiver, max_message_size);
+  }
+
+  // Only this channel's receiver goes away: what is delayed for the participant's other
+  // channels (Fast DDS closes them one at a time) is still theirs to receive.
   bool CloseInputChannel(const frtps::Locator_t& loc) override {
     {
-      // Nothing delayed may be delivered to a receiver that is going away.
-      std::lock_guard<std::mutex> lock(queue_mutex_);
-      closing_ = true;
-      queue_ = {};
+      std::unique_lock<std::mutex> lock(queue_mutex_);
+      closed_.push_back(loc);
+      decltype(queue_) kept;
+      for (; !queue_.empty(); queue_.pop())
+        if (!DoInputLocatorsMatch(queue_.top().local, loc)) kept.push(queue_.top());
+      queue_.swap(kept);
+      // A delayed delivery to this channel in progress finishes first. Waiting releases the lock,
+      // which a receive thread that the low-level transport joins below may be waiting for.
+      delivered_cv_.wait(lock, [&] { return !delivering_ || !DoInputLocatorsMatch(*delivering_, loc); });
     }
-    // Let a delayed delivery in progress finish, but do not hold the lock while the low-level
-    // transport joins its receive thread, which may be waiting for this very lock.
-    { std::lock_guard<std::mutex> wait_for_delivery(deliver_mutex_); }
     return fdrtps::ChainingTransport::CloseInputChannel(loc);
   }
 
@@ -153,7 +170,7 @@ class FaultTransport : public fdrtps::ChainingTransport {
     if (delay <= 0.0) return deliver(next, buf, size, local, remote);
     ++descriptor_.counters->delayed;
     std::lock_guard<std::mutex> lock(queue_mutex_);
-    if (closing_) return;
+    if (closed(local)) return;
     queue_.push({std::chrono::steady_clock::now() + std::chrono::microseconds(long(delay * 1000)), next_id_++, next,
                  std::vector<std::uint8_t>(buf, buf + size), local, remote});
     queue_cv_.notify_one();
@@ -213,10 +230,18 @@ class FaultTransport : public fdrtps::ChainingTransport {
       }
       Pending p = queue_.top();
       queue_.pop();
+      delivering_ = p.local;
       lock.unlock();
       deliver(p.next, p.data.data(), static_cast<uint32_t>(p.data.size()), p.local, p.remote);
       lock.lock();
+      delivering_.reset();
+      delivered_cv_.notify_all();
     }
+  }
+
+  bool closed(const frtps::Locator_t& local) const {  // with queue_mutex_ held
+    return std::any_of(closed_.begin(), closed_.end(),
+                       [&](const frtps::Locator_t& c) { return DoInputLocatorsMatch(c, local); });
   }
 
   FaultTransportDescriptor descriptor_;
@@ -227,10 +252,12 @@ class FaultTransport : public fdrtps::ChainingTransport {
   std::mutex deliver_mutex_;
   std::mutex queue_mutex_;
   std::condition_variable queue_cv_;
+  std::condition_variable delivered_cv_;  // a delayed delivery finished
   std::priority_queue<Pending, std::vector<Pending>, std::greater<Pending>> queue_;
   std::uint64_t next_id_ = 0;
   bool stopping_ = false;
-  bool closing_ = false;
+  std::vector<frtps::Locator_t> closed_;           // input channels closed: nothing is queued for them
+  std::optional<frtps::Locator_t> delivering_;     // the channel of the delayed delivery in progress
   std::thread delivery_;
 };
 
