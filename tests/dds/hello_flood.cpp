@@ -14,21 +14,20 @@
 #include <thread>
 
 int main(int argc, char** argv) {
-  using namespace herd;
   if (argc != 4) {
     std::fprintf(stderr, "usage: herd-test-hello-flood DOMAIN RUN_ID AGENT\n");
     return 2;
   }
-  install_stop_signals();
-  dds::Node node(std::atoi(argv[1]), "herd-test-hello-flood");
-  auto& writer = node.writer<msg::HelloPubSubType>(dds::kHelloTopic, dds::kNoticeWriter);
-  msg::Hello h;
+  herd::install_stop_signals();
+  herd::dds::Node node(std::atoi(argv[1]), "herd-test-hello-flood");
+  auto& writer = node.writer<herd::msg::HelloPubSubType>(herd::dds::kHelloTopic, herd::dds::kNoticeWriter);
+  herd::msg::Hello h;
   h.run_id(argv[2]);
   h.agent(std::atoi(argv[3]));
-  h.protocol_version(msg::HERD_PROTOCOL_VERSION);
+  h.protocol_version(herd::msg::HERD_PROTOCOL_VERSION);
   bool matched = false;
   std::uint64_t written = 0;
-  while (!stop_requested()) {
+  while (!herd::stop_requested()) {
     matched = matched || writer.matched().current() > 0;
     for (int k = 0; k < 200; ++k) written += writer.write(h) ? 1 : 0;
     std::this_thread::sleep_for(std::chrono::microseconds(500));  // a core left for the world

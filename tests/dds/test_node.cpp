@@ -4,6 +4,7 @@
 // departures, a close Fast DDS refuses. Domains 170-172, 178, 183, 55, 76.
 #include "herd/dds/node.hpp"
 #include "herd/dds/discovery_server.hpp"
+#include "herd/dds/log.hpp"
 #include "herd/dds/topics.hpp"
 #include "herd/dds/writer_profiles.hpp"
 
@@ -92,11 +93,9 @@ TEST_F(NodeTest, ACloseThatDdsRefusesIsReportedAndTriedAgain) {
   spdlog::set_default_logger(std::make_shared<spdlog::logger>("test", sink));
   Node node(178, "herd-test-close");
   auto& writer = node.writer<msg::ClockPubSubType>(kClockTopic, kClockWriter);
-  fdds::DataReaderQos rq;
-  rq.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
   fdds::DataReader* raw = node.participant()
                               ->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT)
-                              ->create_datareader(writer.raw()->get_topic(), rq);
+                              ->create_datareader(writer.raw()->get_topic(), fdds::DATAREADER_QOS_DEFAULT);
   ASSERT_NE(raw, nullptr);
   ASSERT_TRUE(writer.matched().wait_for(1, 3s));
   ASSERT_TRUE(writer.write(msg::Clock()));

@@ -224,8 +224,10 @@ class FaultTransport : public fdrtps::ChainingTransport {
         queue_cv_.wait(lock);
         continue;
       }
-      if (std::chrono::steady_clock::now() < queue_.top().due) {
-        queue_cv_.wait_until(lock, queue_.top().due);
+      // A copy: wait_until reads its deadline again after waking, and while it waits a push or a
+      // channel's close may have moved or freed the queue's top.
+      if (const auto due = queue_.top().due; std::chrono::steady_clock::now() < due) {
+        queue_cv_.wait_until(lock, due);
         continue;
       }
       Pending p = queue_.top();

@@ -313,7 +313,9 @@ namespace {
 /// in the statistics listener, which the receive threads go on calling until the participant is
 /// disabled: a write on a deleted writer, seen here as an abort at exit (fixed upstream in
 /// eProsima/Fast-DDS#4891). Disabling each statistics writer first takes it out of the listener.
-void disable_statistics_writers(fdds::DomainParticipant* participant) {
+/// Fast DDS's narrow() is a static_cast to a class derived from the participant's own, one that
+/// adds functions only; UBSan's vptr check calls a call through it mistyped, as it strictly is.
+__attribute__((no_sanitize("vptr"))) void disable_statistics_writers(fdds::DomainParticipant* participant) {
   namespace stats = eprosima::fastdds::statistics;
   auto* statistics = stats::dds::DomainParticipant::narrow(participant);
   if (!statistics || !participant->is_enabled()) return;  // not enabled: no statistics publisher
