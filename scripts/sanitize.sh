@@ -32,7 +32,9 @@ echo "sanitize.sh: built in ${SECONDS} s"
 
 LOGS=$SRC/$DIR/sanitizer-logs
 rm -rf "$LOGS" && mkdir -p "$LOGS"
-export ASAN_OPTIONS="detect_leaks=1:log_path=$LOGS/asan"
+# new_delete_type_mismatch=0: Fast DDS deletes its statistics readers through a smaller base class
+# (docs/troubleshooting.md, "Sanitizer builds").
+export ASAN_OPTIONS="detect_leaks=1:new_delete_type_mismatch=0:log_path=$LOGS/asan"
 export LSAN_OPTIONS="suppressions=$SRC/tests/sanitizers/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:log_path=$LOGS/ubsan"
 export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$SRC/tests/sanitizers/tsan.supp:log_path=$LOGS/tsan"
