@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -53,6 +54,7 @@ Checkpoint failing_resume(const fs::path& dir, const Scenario& s) {
 pid_t start_flood() {
   const pid_t pid = fork();
   if (pid == 0) {
+    prctl(PR_SET_PDEATHSIG, SIGTERM);  // a test that dies (an ASan report) leaves no flood behind
     const std::string domain = std::to_string(kDomain);
     execl(HERD_HELLO_FLOOD, HERD_HELLO_FLOOD, domain.c_str(), kRunId.c_str(), "1", static_cast<char*>(nullptr));
     std::perror("exec herd-test-hello-flood");
