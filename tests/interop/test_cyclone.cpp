@@ -99,9 +99,11 @@ void expect_scenario_and_end(const TapRun& t) {
   const auto& scenario = t.lines.count(dds::kScenarioTopic) ? t.lines.at(dds::kScenarioTopic) : std::vector<nlohmann::json>{};
   const auto& control = t.lines.count(dds::kControlTopic) ? t.lines.at(dds::kControlTopic) : std::vector<nlohmann::json>{};
   ASSERT_FALSE(scenario.empty()) << "no sample on " << dds::kScenarioTopic;
-  // The run's state, newest only: a tap that joins late sees fewer of waiting, ticking, ended.
+  // The run's state, newest only: a tap that joins late sees fewer of waiting, ticking, ended
+  // (and the world's second ended, once every reader acknowledged the first, when the tap takes
+  // both in one batch).
   ASSERT_FALSE(control.empty()) << "no run state on " << dds::kControlTopic;
-  ASSERT_LE(control.size(), 3u);
+  ASSERT_LE(control.size(), 4u);
   const std::string run_id = scenario.front().at("run_id");
   const std::string text = read_file(source("scenarios/open_field.yaml"));
   for (const auto& s : scenario) {  // the world re-announces every second: all of the same run
