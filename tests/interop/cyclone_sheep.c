@@ -33,7 +33,9 @@ typedef struct {
   char run_id[128];
   SheepPart part;
   unsigned long long seq, received, lost, last_obs_seq;
-  int observed, ended;
+  int observed;
+  int ended;          /* RUN_ENDED samples of our run: stop answering at the first, end at the second */
+  dds_time_t ended_at;
 } Sheep;
 
 /* The agents' clock for agent_recv_ns / agent_sent_ns: any steady clock of this host. */
@@ -214,15 +216,18 @@ static void take_control(Sheep *s) {
   for (int i = 0; i < n; ++i) {
     const herd_msg_RunControl *c = samples[i];
     if (infos[i].valid_data && c->state == herd_msg_RUN_ENDED && strcmp(c->run_id, s->run_id) == 0) {
-      printf("sheep %d: the world ended the run: %s\n", s->part.id, c->reason);
-      s->ended = 1;
+      if (!s->ended) printf("sheep %d: the world ended the run: %s\n", s->part.id, c->reason);
+      if (!s->ended) s->ended_at = dds_time();
+      s->ended++;
     }
   }
   if (n > 0) dds_return_loan(s->control, samples, n);
 }
 
 /* Hello until the first observation (100 ms, doubling up to 1 s), then answer every tick until
- * RUN_ENDED; a world that is gone for 5 s without it is given up on (3). */
+ * RUN_ENDED; a world that is gone for 5 s without it is given up on (3). After the first RUN_ENDED
+ * it waits for the world's second (sent once every reader acknowledged the first), for the
+ * world's participant to go, or 5 s, as herd's own agents do (docs/protocol.md). */
 static int serve(Sheep *s) {
   const dds_entity_t ws = dds_create_waitset(s->pp);
   if (ws < 0 || dds_waitset_attach(ws, dds_create_readcondition(s->obs, DDS_ANY_STATE), 0) < 0 ||
@@ -230,11 +235,15 @@ static int serve(Sheep *s) {
     return fprintf(stderr, "cyclone_sheep: waitset: %s\n", dds_strretcode(ws)), kExitRuntime;
   dds_time_t next_hello = 0, interval = DDS_MSECS(100), lost_since = 0;
   int seen_world = 0;
-  while (!g_stop && !s->ended) {
+  while (!g_stop && s->ended < 2) {
     dds_waitset_wait(ws, NULL, 0, DDS_MSECS(20));
-    take_observations(s);
+    if (!s->ended) take_observations(s);
     take_control(s);
     const dds_time_t now = dds_time();
+    if (s->ended) {
+      if (!matched(s) || now - s->ended_at > DDS_SECS(5)) break;
+      continue;
+    }
     if (matched(s)) {
       seen_world = 1, lost_since = 0;
       if (!s->observed && now >= next_hello) {
@@ -267,6 +276,13 @@ int main(int argc, char **argv) {
   s.control = endpoint(s.pp, &herd_msg_RunControl_desc, "herd/control", 0, 1, 1, 0);
   int status = s.scenario > 0 && s.control > 0 ? take_scenario(&s, &o) : kExitRuntime;
   if (status == kExitOk) status = open_endpoints(&s, o.id, o.best_effort) ? serve(&s) : kExitRuntime;
+  if (s.ended) {
+    /* The end of a run deletes no participant: a deleted one announces that it leaves, and a
+     * Fast DDS 2.9.1 peer that removes it can race its lease timer and abort (docs/protocol.md). */
+    fflush(stdout);
+    fflush(stderr);
+    _Exit(status);
+  }
   dds_delete(s.pp);
   return status;
 }
