@@ -46,6 +46,7 @@ Checkpoint failing_resume(const fs::path& dir, const Scenario& s) {
   c.velocities.assign(agents, Vec2(0.0, 0.0));
   c.ledger.agents.assign(agents, AgentRecord{});
   c.in_contact.assign(agents, false);
+  c.claims_refused.assign(agents, 0);
   c.trajectory_bytes = fs::file_size(dir / "trajectory.csv");
   c.latency_bytes = fs::file_size(dir / "latency.csv");
   return c;
