@@ -181,18 +181,32 @@ std::size_t count_of(const std::string& text, const std::string& what) {
   return n;
 }
 
+/// open_field with herd-rogue-agent as the sheepdog (`how`), run to its end with `exit_code`;
+/// the summary and events.log it leaves.
+struct DogRun {
+  nlohmann::json summary;
+  std::string events;
+};
+DogRun rogue_sheepdog_run(const std::string& name, int domain, const std::string& how, int exit_code,
+                          const std::string& scenario = source("scenarios/open_field.yaml")) {
+  const ExternalRun r = start_run(name, domain, {}, "sheepdog", scenario);
+  EXPECT_FALSE(r.run_id.empty()) << read_file(r.dir + ".log");
+  if (r.run_id.empty()) return {};
+  const pid_t bad = rogue(r, domain, how, 0);
+  EXPECT_EQ(wait_for(r.pid, 240), exit_code) << read_file(r.dir + ".log");
+  EXPECT_EQ(wait_for(bad, 30), 0) << read_file(r.dir + ".rogue.log");
+  return {read_json(r.dir + "/summary.json"), read_file(r.dir + "/events.log")};
+}
+
 // The world judges the outcome: a sheepdog that stands still and claims DONE from its first
 // command does not end the run; every claim is refused and counted, events.log says so once,
 // and the run ends at max_time as not reached (exit 1).
 TEST(Protocol, ASheepdogThatClaimsTheGoalFromTheStartIsRefused) {
   const std::string scenario = open_field_until(5, "protocol_liar_scenario");
   ASSERT_FALSE(scenario.empty()) << "open_field.yaml has no 'max_time: 300' to cut";
-  const ExternalRun r = start_run("protocol_liar", 184, {}, "sheepdog", scenario);
-  ASSERT_FALSE(r.run_id.empty()) << read_file(r.dir + ".log");
-  const pid_t bad = rogue(r, 184, "liar", 0);
-  EXPECT_EQ(wait_for(r.pid, 240), 1) << read_file(r.dir + ".log");
-  EXPECT_EQ(wait_for(bad, 30), 0) << read_file(r.dir + ".rogue.log");
-  const auto s = read_json(r.dir + "/summary.json");
+  const DogRun d = rogue_sheepdog_run("protocol_liar", 184, "liar", 1, scenario);
+  ASSERT_FALSE(d.summary.is_null());
+  const auto& s = d.summary;
   EXPECT_FALSE(s["reached_goal"].get<bool>()) << s.dump(2);
   EXPECT_EQ(s["end_reason"].get<std::string>(), "max_time reached");
   EXPECT_EQ(s["exit_code"].get<int>(), 1);
@@ -200,40 +214,29 @@ TEST(Protocol, ASheepdogThatClaimsTheGoalFromTheStartIsRefused) {
   const auto& dog = s["agents"]["sheepdog"];
   EXPECT_EQ(dog["claims_refused"].get<int>(), 500 - dog["commands_missed"].get<int>()) << dog.dump(2);
   EXPECT_GT(dog["claims_refused"].get<int>(), 400) << dog.dump(2);
-  const std::string events = read_file(r.dir + "/events.log");
-  EXPECT_EQ(count_of(events, "refused the sheepdog's claim that the goal is reached at tick 0: c_F is "), 1u)
-      << events;
-  EXPECT_EQ(count_of(events, "refused the sheepdog's claim"), 1u) << events;
+  EXPECT_EQ(count_of(d.events, "refused the sheepdog's claim that the goal is reached at tick 0: c_F is "), 1u)
+      << d.events;
+  EXPECT_EQ(count_of(d.events, "refused the sheepdog's claim"), 1u) << d.events;
 }
 
 // A phase the world does not know is rejected, never mapped to another phase: the command is
 // counted and logged, the previous guidance and velocity stay, and the run goes on to the goal.
 TEST(Protocol, AnUnknownPhaseIsRejectedAndTheRunGoesOn) {
-  const ExternalRun r = start_run("protocol_phase", 185, {}, "sheepdog");
-  ASSERT_FALSE(r.run_id.empty()) << read_file(r.dir + ".log");
-  const pid_t bad = rogue(r, 185, "phase", 0);
-  EXPECT_EQ(wait_for(r.pid, 240), 0) << read_file(r.dir + ".log");
-  EXPECT_EQ(wait_for(bad, 30), 0) << read_file(r.dir + ".rogue.log");
-  const auto s = read_json(r.dir + "/summary.json");
-  EXPECT_TRUE(s["reached_goal"].get<bool>());
-  EXPECT_EQ(s["agents"]["sheepdog"]["commands_rejected"].get<int>(), 5) << s.dump(2);
-  EXPECT_EQ(s["end_reason"].get<std::string>(), "goal reached");
-  EXPECT_EQ(count_of(read_file(r.dir + "/events.log"),
-                     "rejected a command with a phase the world does not know (7) from sheepdog"), 5u);
+  const DogRun d = rogue_sheepdog_run("protocol_phase", 185, "phase", 0);
+  ASSERT_FALSE(d.summary.is_null());
+  EXPECT_TRUE(d.summary["reached_goal"].get<bool>());
+  EXPECT_EQ(d.summary["agents"]["sheepdog"]["commands_rejected"].get<int>(), 5) << d.summary.dump(2);
+  EXPECT_EQ(d.summary["end_reason"].get<std::string>(), "goal reached");
+  EXPECT_EQ(count_of(d.events, "rejected a command with a phase the world does not know (7) from sheepdog"), 5u);
 }
 
 // A waypoint index the scenario does not have is rejected the same way.
 TEST(Protocol, AnOutOfRangeWaypointIsRejectedAndTheRunGoesOn) {
-  const ExternalRun r = start_run("protocol_waypoint", 186, {}, "sheepdog");
-  ASSERT_FALSE(r.run_id.empty()) << read_file(r.dir + ".log");
-  const pid_t bad = rogue(r, 186, "waypoint", 0);
-  EXPECT_EQ(wait_for(r.pid, 240), 0) << read_file(r.dir + ".log");
-  EXPECT_EQ(wait_for(bad, 30), 0) << read_file(r.dir + ".rogue.log");
-  const auto s = read_json(r.dir + "/summary.json");
-  EXPECT_TRUE(s["reached_goal"].get<bool>());
-  EXPECT_EQ(s["agents"]["sheepdog"]["commands_rejected"].get<int>(), 3) << s.dump(2);
-  EXPECT_NE(read_file(r.dir + "/events.log").find("rejected a command with a waypoint the scenario does not have (99"),
-            std::string::npos);
+  const DogRun d = rogue_sheepdog_run("protocol_waypoint", 186, "waypoint", 0);
+  ASSERT_FALSE(d.summary.is_null());
+  EXPECT_TRUE(d.summary["reached_goal"].get<bool>());
+  EXPECT_EQ(d.summary["agents"]["sheepdog"]["commands_rejected"].get<int>(), 3) << d.summary.dump(2);
+  EXPECT_NE(d.events.find("rejected a command with a waypoint the scenario does not have (99"), std::string::npos);
 }
 
 }  // namespace
