@@ -33,20 +33,29 @@ TYPE_HEAD = re.compile(r"\b(class|struct|union|enum|namespace)\b[^()]*$")
 FUNCTION_TAIL = re.compile(r"(\)|\bconst|\boverride|\bfinal|\bnoexcept|\bmutable|->\s*[\w:<>,\s*&]+)\s*$")
 
 
+def blank(s):
+    """s with every character but a line break turned into a space."""
+    return re.sub(r"[^\n]", " ", s)
+
+
+def comment_end(text, i):
+    """Where a // or /* */ comment starting at i ends (C++ and JavaScript alike); None: no comment."""
+    if text.startswith("//", i):
+        j = text.find("\n", i)
+        return len(text) if j < 0 else j
+    if text.startswith("/*", i):
+        j = text.find("*/", i + 2)
+        return len(text) if j < 0 else j + 2
+    return None
+
+
 def strip(text):
     """The text with comments, string and character literals blanked, line breaks kept."""
     out, i, n = [], 0, len(text)
     while i < n:
         c = text[i]
-        if text.startswith("//", i):
-            j = text.find("\n", i)
-            j = n if j < 0 else j
-            out.append(" " * (j - i))
-            i = j
-        elif text.startswith("/*", i):
-            j = text.find("*/", i + 2)
-            j = n if j < 0 else j + 2
-            out.append(re.sub(r"[^\n]", " ", text[i:j]))
+        if (j := comment_end(text, i)) is not None:
+            out.append(blank(text[i:j]))
             i = j
         elif text.startswith('R"', i) and (i == 0 or not (text[i - 1].isalnum() or text[i - 1] == "_")):
             m = re.match(r'R"([^(\s]*)\(', text[i:])
@@ -120,11 +129,6 @@ JS_REGEX_AFTER = set("(,=:[!&|?{};+-*%<>~^")
 JS_REGEX_AFTER_WORDS = {"return", "typeof", "case", "do", "else", "in", "of", "new", "delete", "void", "throw", "yield", "await"}
 
 
-def blank(s):
-    """s with every character but a line break turned into a space."""
-    return re.sub(r"[^\n]", " ", s)
-
-
 def js_regex_allowed(out):
     """Whether a "/" after the code in out starts a regular expression literal."""
     prev = "".join(out[-64:]).rstrip()
@@ -190,14 +194,7 @@ def strip_js(text):
             else:
                 out.append(blank(c))
                 i += 1
-        elif text.startswith("//", i):
-            j = text.find("\n", i)
-            j = n if j < 0 else j
-            out.append(" " * (j - i))
-            i = j
-        elif text.startswith("/*", i):
-            j = text.find("*/", i + 2)
-            j = n if j < 0 else j + 2
+        elif (j := comment_end(text, i)) is not None:
             out.append(blank(text[i:j]))
             i = j
         elif c in "\"'":
